@@ -1,0 +1,2 @@
+//! Orbit-response identification (work in progress).
+#![forbid(unsafe_code)]

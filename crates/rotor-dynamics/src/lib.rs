@@ -1,0 +1,2 @@
+//! Rotor–touchdown-bearing model (work in progress).
+#![forbid(unsafe_code)]

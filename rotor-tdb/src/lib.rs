@@ -1,0 +1,1 @@
+//! RotorTdb FMU (work in progress).

@@ -1,0 +1,1 @@
+//! OrbitIdentifier FMU (work in progress).

@@ -1,2 +1,114 @@
-//! Orbit-response identification (work in progress).
+//! Streaming identification of the orbit response of a horizontal rotor that has dropped onto
+//! its touchdown bearings (TDB), from the two displacement signals `x` (horizontal) and `y`
+//! (vertical, up), in m relative to the bearing centre.
+//!
+//! ```
+//! use orbit_id::{Detector, OrbitClass, Settings};
+//! let c = 0.25e-3; // radial clearance, m
+//! let mut det = Detector::new(Settings::derived(c, 10e3)).unwrap();
+//! let sig = orbit_id::synth::full_rub(c, 10e3, 0.5, -700.0, 1.0);
+//! for (&x, &y) in sig.x.iter().zip(&sig.y) {
+//!     det.push(x, y);
+//! }
+//! let d = det.decision();
+//! assert_eq!(d.class, OrbitClass::FullRub);
+//! assert!(d.whirl_frequency < 0.0); // backward whirl
+//! ```
+//!
+//! # Method
+//!
+//! Every sample enters a ring buffer of `window_len` samples and O(1) running sums (Σx, Σy,
+//! Σx², Σy², Σr). Once the window is full, every `hop` samples one analysis runs:
+//!
+//! 1. The window is copied oldest first, its mean removed, multiplied by the taper (Hann by
+//!    default) and zero padded to the FFT size `N` (next power of two ≥ `window_len`); the
+//!    running sums are recomputed exactly on the way, so rounding never accumulates.
+//! 2. **One** complex FFT of `z = x + i·y` gives the full spectrum `Z`, and the spectrum of
+//!    `x` follows as `X_k = (Z_k + conj Z_{N−k})/2`.
+//! 3. Noise floor: the iterated clipped mean of `|Z_k|²` (robust to the few line bins) gives the
+//!    white-noise power per bin and so the noise standard deviation per axis `σ̂`
+//!    (`E|Z_k|² = 2σ²Σw²`).
+//! 4. Cues: the noise-corrected mean radius ratio `ρ` (Rice bias `E[r] ≈ s + σ²/2s`
+//!    inverted); the dominant line of `x` and the dominant line of `Z` (either sign), each
+//!    kept only if its power exceeds `peak_threshold` times the floor and its amplitude
+//!    `min_line_amplitude`; the direction of the `Z` line (a whirl when the power at `+f`
+//!    and `−f` differ by more than a factor 2); the horizontal amplitude ratio
+//!    `A_h = sqrt(2(var x − σ̂²))/c`; and the orbit-centre ratio `|mean z|/c`.
+//!
+//! # Decision rule
+//!
+//! Step 1 (the paper's, on the noise-corrected mean): `ρ < no_touchdown_ratio` → no touchdown
+//! (0); `ρ < contact_ratio` → combined rub and bouncing (1); otherwise the rotor is in
+//! permanent contact and step 2 separates pendulum (2) from full rub (3) by a vote of up to
+//! four cues, each in [−1, 1] (positive: full rub), averaged with equal weights:
+//!
+//! * the line of `x` (if significant): `tanh(1.5·log₂(f/split_frequency))`;
+//! * the line of `Z` (if significant): the same on `|f|` when it is directional (a whirl),
+//!   −0.9 when it is planar (forward and backward equal: a swing, not a whirl);
+//! * the horizontal amplitude: `tanh((A_h − amplitude_split)/0.1)`;
+//! * the orbit centre: `tanh((centroid_split − |mean z|/c)/0.1)`.
+//!
+//! The score `S` (mean vote, [`Decision::full_rub_score`]) decides full rub when `S > 0`.
+//! The frequency cues are the paper's; the two geometric cues do not depend on any spectral
+//! line, so they still decide when the noise buries the lines, and they decide the rotor
+//! resting at the bottom of the bore (no line at all) as a pendulum of zero amplitude: it is
+//! in permanent contact at the bottom, not whirling.
+//!
+//! Confidence of one analysis: step 1 contributes `0.5 + 0.5·tanh(d/0.02)`, `d` the distance
+//! of `ρ` from the nearest threshold; in contact it is multiplied by `0.5 + 0.5·|S|`. The
+//! reported [`Decision::confidence`] is that value when the latest analysis agrees with the
+//! reported class and one minus it when it does not (the debounce is holding the class).
+//!
+//! Debounce: the reported class changes only when a new class wins `hysteresis` consecutive
+//! analyses (the first class too, starting from "no touchdown"). Latency from a change to the
+//! report: about `window_len + (hysteresis − 1)·hop` samples (1.5 windows at the defaults).
+//!
+//! # Defaults and their derivation
+//!
+//! [`Settings::derived`] takes the clearance `c` and the sample rate `f_s`:
+//!
+//! * `pendulum_frequency` `f_p = sqrt(g/c)/2π` (31.5 Hz at c = 0.25 mm);
+//! * `window_len = ceil(4 f_s/f_p)`: four pendulum periods, so that the Hann main lobe around
+//!   DC (±2/T_w) ends at `f_p/2`; 1269 samples (127 ms) at 10 kHz and c = 0.25 mm, FFT 2048;
+//! * `hop = window_len/4`: with `hysteresis = 3` the latency is 1.5 windows (target: two);
+//! * `no_touchdown_ratio = 0.5`: ISO 14839-2 zone C/D limit of a levitated rotor (half the
+//!   minimum clearance);
+//! * `contact_ratio = 0.96`: in contact `r ≥ c`; 4 % margin = six standard errors of the mean
+//!   at SNR 10 dB, and above the bouncing of the reference model (0.79–0.93);
+//! * `split_frequency = 2 f_p`: a whirl that stays in contact round the bore needs
+//!   `c ω² ≥ g`, i.e. `|f| ≥ f_p`, while a pendulum swings at ≤ `f_p`; an octave above
+//!   `f_p` separates them with margin;
+//! * `amplitude_split = sin 45°`: full rub gives `A_h = 1`, a pendulum `sin φ₀`;
+//! * `centroid_split = J0(π/2)/2 ≈ 0.236`: the centre of a pendulum arc of amplitude
+//!   φ₀ ≤ 90° lies `c·J0(φ₀) ≥ 0.47 c` below the bore centre, that of a whirl at 0;
+//! * `peak_threshold = ln(N/10⁻³)`: white-noise periodogram bins are exponential, so all `N`
+//!   bins stay below the threshold with probability 1 − 10⁻³;
+//! * `min_line_amplitude = 10⁻³ c`; `hysteresis = 3` (false switch ∝ p³).
+//!
+//! # Samples that are not numbers
+//!
+//! [`Detector::push`] counts and ignores a sample whose `x` or `y` is NaN, infinite or larger
+//! than [`MAX_ABS_RATIO`] clearances: it does not enter the window, the hop counter does not
+//! advance, and [`Detector::rejected`] tells how many there were.
+//!
+//! # Real time
+//!
+//! [`Detector::new`] allocates everything (window, FFT plan, scratch, spectra); `push`,
+//! `decision` and `reset` never allocate. A push costs a few nanoseconds; the push that
+//! completes a hop runs the analysis (one FFT of size `N` plus a few passes over `N` bins).
+//! `Clone` is a complete snapshot; serialisation (serde) carries the settings and the state and
+//! rebuilds the FFT plan and work buffers when deserialised.
 #![forbid(unsafe_code)]
+
+mod detector;
+pub mod paper;
+mod settings;
+pub mod synth;
+
+pub use detector::{Decision, Detector, MAX_ABS_RATIO, SNAPSHOT_FORMAT, State};
+pub use orbit_class::OrbitClass;
+pub use paper::{paper_classify_window, paper_rule};
+pub use settings::{
+    LINE_FALSE_ALARM, MAX_WINDOW, MIN_WINDOW, SPLIT_OVER_PENDULUM, STANDARD_GRAVITY, Settings,
+    SettingsError, Taper, WINDOW_PENDULUM_PERIODS, pendulum_frequency,
+};

@@ -1,0 +1,626 @@
+//! The streaming detector: ring buffer, running sums, one FFT per hop, cues, decision,
+//! debounce.
+
+use std::sync::Arc;
+
+use orbit_class::OrbitClass;
+use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+use serde::{Deserialize, Serialize};
+
+use crate::paper::paper_rule;
+use crate::settings::{Settings, SettingsError};
+
+/// Largest displacement magnitude accepted, in clearances: anything larger cannot be a
+/// rotor inside its bearing and is treated like a non-finite sample (counted, ignored).
+pub const MAX_ABS_RATIO: f64 = 1e6;
+
+/// Width of the soft transition of the mean-radius test used for the confidence, 1.
+const RADIUS_MARGIN_WIDTH: f64 = 0.02;
+/// Width of the soft transitions of the amplitude and centre votes, 1.
+const SHAPE_VOTE_WIDTH: f64 = 0.1;
+/// Gain of the frequency votes per octave away from `split_frequency`.
+const FREQ_VOTE_GAIN: f64 = 1.5;
+/// Vote of a significant but planar (non-directional) line: no whirl, so not a full rub.
+const PLANAR_VOTE: f64 = -0.9;
+/// Directionality `|P₊ − P₋|/(P₊ + P₋)` above which a line of `x + i·y` is a whirl (the
+/// forward and backward powers differ by more than a factor 2).
+const DIRECTIONAL: f64 = 1.0 / 3.0;
+
+/// The latest result of the detector.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Decision {
+    /// The reported class, debounced by `hysteresis`. `NoTouchdown` until ready.
+    pub class: OrbitClass,
+    /// The class of the latest analysis alone (full identifier, not debounced).
+    pub raw_class: OrbitClass,
+    /// The class by the paper's rule alone on the same window: uncorrected mean radius,
+    /// then the arg-max frequency of the spectrum of `x` (no noise tests, no other cues).
+    pub paper_class: OrbitClass,
+    /// Mean radial displacement over the window divided by the clearance, corrected for the
+    /// upward bias of sensor noise, 1.
+    pub mean_radius_ratio: f64,
+    /// Frequency of the dominant line of the horizontal displacement `x`, Hz; 0 when no line
+    /// stands out of the noise floor.
+    pub dominant_frequency: f64,
+    /// Signed whirl frequency from the full spectrum of `x + i·y`, Hz: positive forward,
+    /// negative backward; 0 when no directional line stands out (planar motion or noise).
+    pub whirl_frequency: f64,
+    /// Horizontal amplitude `sqrt(2·var(x))/c`, noise corrected, 1 (1 for a whirl round the
+    /// bore, `sin φ₀` for a pendulum swinging by ±φ₀).
+    pub horizontal_amplitude_ratio: f64,
+    /// Distance of the orbit centre (window mean of `x + i·y`) from the bore centre divided by
+    /// the clearance, 1 (≈ 1 for a pendulum at the bottom, ≈ 0 for a whirl).
+    pub centroid_ratio: f64,
+    /// Estimated standard deviation of the white sensor noise per axis, m.
+    pub noise_std: f64,
+    /// Combined full-rub score of the contact cues in [−1, 1]: > 0 full rub, < 0 pendulum;
+    /// 0 when the rotor is not in permanent contact.
+    pub full_rub_score: f64,
+    /// Confidence in `class`, [0, 1].
+    pub confidence: f64,
+    /// False until the first window has filled and been analysed.
+    pub ready: bool,
+    /// Number of analyses so far.
+    pub analyses: u64,
+}
+
+impl Default for Decision {
+    fn default() -> Self {
+        Decision {
+            class: OrbitClass::NoTouchdown,
+            raw_class: OrbitClass::NoTouchdown,
+            paper_class: OrbitClass::NoTouchdown,
+            mean_radius_ratio: 0.0,
+            dominant_frequency: 0.0,
+            whirl_frequency: 0.0,
+            horizontal_amplitude_ratio: 0.0,
+            centroid_ratio: 0.0,
+            noise_std: 0.0,
+            full_rub_score: 0.0,
+            confidence: 0.0,
+            ready: false,
+            analyses: 0,
+        }
+    }
+}
+
+/// Window sums: Σx, Σy, Σx², Σy², Σr (r² = x² + y² needs no sum of its own).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+struct Sums {
+    x: f64,
+    y: f64,
+    xx: f64,
+    yy: f64,
+    r: f64,
+}
+
+/// Debounce state.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+struct Debounce {
+    candidate: OrbitClass,
+    streak: u32,
+}
+
+impl Debounce {
+    /// One analysis with class `raw` while `class` is reported: returns the class to report.
+    /// A new class must win `k` consecutive analyses; a win of the reported class clears the
+    /// streak.
+    fn update(&mut self, class: OrbitClass, raw: OrbitClass, k: u32) -> OrbitClass {
+        if raw == class {
+            self.candidate = raw;
+            self.streak = 0;
+            return class;
+        }
+        if raw == self.candidate {
+            self.streak += 1;
+        } else {
+            self.candidate = raw;
+            self.streak = 1;
+        }
+        if self.streak >= k {
+            self.streak = 0;
+            raw
+        } else {
+            class
+        }
+    }
+}
+
+/// The mutable state of a detector: everything that changes with the samples. Together
+/// with the [`Settings`] it is the complete snapshot that serialisation carries.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    /// Next write position in the ring; the oldest sample once the window is full.
+    head: usize,
+    /// Samples in the window (≤ window_len).
+    filled: usize,
+    /// Samples since the last analysis.
+    since: usize,
+    sums: Sums,
+    debounce: Debounce,
+    decision: Decision,
+    samples: u64,
+    rejected: u64,
+}
+
+impl State {
+    fn new(len: usize) -> State {
+        State {
+            xs: vec![0.0; len],
+            ys: vec![0.0; len],
+            head: 0,
+            filled: 0,
+            since: 0,
+            sums: Sums::default(),
+            debounce: Debounce::default(),
+            decision: Decision::default(),
+            samples: 0,
+            rejected: 0,
+        }
+    }
+
+    fn check(&self, s: &Settings) -> Result<(), String> {
+        let l = s.window_len;
+        if self.xs.len() != l || self.ys.len() != l {
+            return Err(format!(
+                "window buffers of {} and {} samples, expected window_len = {l}",
+                self.xs.len(),
+                self.ys.len()
+            ));
+        }
+        if self.head >= l || self.filled > l || self.since > s.hop.max(l) {
+            return Err(format!(
+                "ring indices head = {}, filled = {}, since = {} inconsistent with window_len = {l}",
+                self.head, self.filled, self.since
+            ));
+        }
+        if self.xs.iter().chain(&self.ys).any(|v| !v.is_finite()) {
+            return Err("non-finite sample in the window".into());
+        }
+        Ok(())
+    }
+}
+
+/// Everything derived from the settings: FFT plan, taper, work buffers. Not serialised.
+#[derive(Clone)]
+struct Engine {
+    fft: Arc<dyn Fft<f64>>,
+    taper: Vec<f64>,
+    taper_sum: f64,
+    taper_sq_sum: f64,
+    buf: Vec<Complex64>,
+    scratch: Vec<Complex64>,
+    pz: Vec<f64>,
+    px: Vec<f64>,
+}
+
+impl Engine {
+    fn new(s: &Settings) -> Engine {
+        let l = s.window_len;
+        let n = s.fft_len();
+        let fft = FftPlanner::<f64>::new().plan_fft_forward(n);
+        let taper: Vec<f64> = (0..l).map(|i| s.taper.weight(i, l)).collect();
+        let taper_sum = taper.iter().sum();
+        let taper_sq_sum = taper.iter().map(|w| w * w).sum();
+        let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+        Engine {
+            fft,
+            taper,
+            taper_sum,
+            taper_sq_sum,
+            buf: vec![Complex64::new(0.0, 0.0); n],
+            scratch,
+            pz: vec![0.0; n],
+            px: vec![0.0; n / 2 + 1],
+        }
+    }
+}
+
+/// Streaming orbit-response identifier. See the crate documentation for the method.
+///
+/// `Clone` is a complete snapshot; serialisation carries the settings and the state, and the
+/// FFT plan and work buffers are rebuilt on deserialisation (the state is checked against
+/// the settings).
+#[derive(Clone)]
+pub struct Detector {
+    settings: Settings,
+    state: State,
+    engine: Engine,
+}
+
+impl core::fmt::Debug for Detector {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Detector")
+            .field("settings", &self.settings)
+            .field("decision", &self.state.decision)
+            .field("samples", &self.state.samples)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Serialisation format version of [`Detector`].
+pub const SNAPSHOT_FORMAT: u32 = 1;
+
+#[derive(Serialize)]
+struct SnapshotRef<'a> {
+    format: u32,
+    settings: &'a Settings,
+    state: &'a State,
+}
+
+#[derive(Deserialize)]
+struct Snapshot {
+    format: u32,
+    settings: Settings,
+    state: State,
+}
+
+impl Serialize for Detector {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        SnapshotRef {
+            format: SNAPSHOT_FORMAT,
+            settings: &self.settings,
+            state: &self.state,
+        }
+        .serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for Detector {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let snap = Snapshot::deserialize(deserializer)?;
+        if snap.format != SNAPSHOT_FORMAT {
+            return Err(D::Error::custom(format!(
+                "detector snapshot format {} is not supported, expected {SNAPSHOT_FORMAT}",
+                snap.format
+            )));
+        }
+        Detector::from_parts(snap.settings, snap.state).map_err(D::Error::custom)
+    }
+}
+
+impl Detector {
+    /// Validates the settings, allocates the window, plans the FFT and allocates its scratch.
+    /// Nothing allocates after this.
+    pub fn new(settings: Settings) -> Result<Detector, SettingsError> {
+        settings.validate()?;
+        let state = State::new(settings.window_len);
+        let engine = Engine::new(&settings);
+        Ok(Detector {
+            settings,
+            state,
+            engine,
+        })
+    }
+
+    /// Rebuilds a detector from settings and a state taken from another detector.
+    pub fn from_parts(settings: Settings, state: State) -> Result<Detector, String> {
+        settings.validate().map_err(|e| e.to_string())?;
+        state
+            .check(&settings)
+            .map_err(|e| format!("detector state does not fit its settings: {e}"))?;
+        let engine = Engine::new(&settings);
+        Ok(Detector {
+            settings,
+            state,
+            engine,
+        })
+    }
+
+    /// The settings the detector runs with.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// The state (for inspection and snapshots).
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// The latest decision.
+    pub fn decision(&self) -> &Decision {
+        &self.state.decision
+    }
+
+    /// Samples accepted so far.
+    pub fn samples(&self) -> u64 {
+        self.state.samples
+    }
+
+    /// Samples rejected so far because `x` or `y` was not finite or larger than
+    /// [`MAX_ABS_RATIO`] clearances. A rejected sample is ignored: it does not enter the
+    /// window and does not advance the hop counter.
+    pub fn rejected(&self) -> u64 {
+        self.state.rejected
+    }
+
+    /// Back to an empty window and the initial decision, without allocating.
+    pub fn reset(&mut self) {
+        let st = &mut self.state;
+        st.xs.fill(0.0);
+        st.ys.fill(0.0);
+        st.head = 0;
+        st.filled = 0;
+        st.since = 0;
+        st.sums = Sums::default();
+        st.debounce = Debounce::default();
+        st.decision = Decision::default();
+        st.samples = 0;
+        st.rejected = 0;
+    }
+
+    /// Pushes one sample of the displacements `x` (horizontal) and `y` (vertical, up), m,
+    /// relative to the bearing centre. Updates the window sums in O(1); once the window is
+    /// full, runs an analysis every `hop` samples. Returns true when an analysis completed
+    /// (the decision may have changed). Never allocates.
+    ///
+    /// A sample with a non-finite coordinate or one larger than [`MAX_ABS_RATIO`] clearances
+    /// is counted in [`rejected`](Self::rejected) and otherwise ignored (returns false).
+    #[inline]
+    pub fn push(&mut self, x: f64, y: f64) -> bool {
+        let lim = MAX_ABS_RATIO * self.settings.clearance;
+        // `!(a <= lim)` is also true for NaN.
+        if !(x.abs() <= lim && y.abs() <= lim) {
+            self.state.rejected += 1;
+            return false;
+        }
+        let l = self.settings.window_len;
+        let st = &mut self.state;
+        let h = st.head;
+        if st.filled == l {
+            let (ox, oy) = (st.xs[h], st.ys[h]);
+            st.sums.x -= ox;
+            st.sums.y -= oy;
+            st.sums.xx -= ox * ox;
+            st.sums.yy -= oy * oy;
+            st.sums.r -= (ox * ox + oy * oy).sqrt();
+        } else {
+            st.filled += 1;
+        }
+        st.xs[h] = x;
+        st.ys[h] = y;
+        st.sums.x += x;
+        st.sums.y += y;
+        st.sums.xx += x * x;
+        st.sums.yy += y * y;
+        st.sums.r += (x * x + y * y).sqrt();
+        st.head = if h + 1 == l { 0 } else { h + 1 };
+        st.samples += 1;
+        st.since += 1;
+        if st.filled == l && (st.since >= self.settings.hop || !st.decision.ready) {
+            st.since = 0;
+            self.analyse();
+            true
+        } else {
+            false
+        }
+    }
+
+    /// One analysis of the full window.
+    fn analyse(&mut self) {
+        let s = &self.settings;
+        let st = &mut self.state;
+        let en = &mut self.engine;
+        let l = s.window_len;
+        let n = en.buf.len();
+        let lf = l as f64;
+        let c = s.clearance;
+
+        // Copy the window, oldest first, mean removed and tapered; recompute the sums exactly
+        // on the way so that rounding in the running sums never accumulates.
+        let mx_run = st.sums.x / lf;
+        let my_run = st.sums.y / lf;
+        let mut acc = Sums::default();
+        let h = st.head;
+        let ring = st.xs[h..]
+            .iter()
+            .zip(&st.ys[h..])
+            .chain(st.xs[..h].iter().zip(&st.ys[..h]));
+        for ((b, &w), (&x, &y)) in en.buf.iter_mut().zip(&en.taper).zip(ring) {
+            acc.x += x;
+            acc.y += y;
+            acc.xx += x * x;
+            acc.yy += y * y;
+            acc.r += (x * x + y * y).sqrt();
+            *b = Complex64::new((x - mx_run) * w, (y - my_run) * w);
+        }
+        en.buf[l..].fill(Complex64::new(0.0, 0.0));
+        st.sums = acc;
+
+        en.fft.process_with_scratch(&mut en.buf, &mut en.scratch);
+
+        for (p, z) in en.pz.iter_mut().zip(&en.buf) {
+            *p = z.norm_sqr();
+        }
+        for k in 0..=n / 2 {
+            let a = en.buf[k];
+            let b = en.buf[(n - k) % n].conj();
+            en.px[k] = ((a + b) * 0.5).norm_sqr();
+        }
+
+        // Bins inside the main lobe of DC (±2 resolution cells of the window) are not used.
+        let kmin = ((2 * n).div_ceil(l)).clamp(1, n / 2 - 1);
+        let floor_z = noise_floor(&en.pz[kmin..=n - kmin]);
+        let floor_x = 0.5 * floor_z;
+        let sigma2 = floor_z / (2.0 * en.taper_sq_sum);
+        let df = s.sample_rate / n as f64;
+        let threshold = s.peak_threshold;
+        let min_amp = s.min_line_amplitude;
+
+        // Dominant line of x.
+        let kx = argmax(&en.px[kmin..n / 2]) + kmin;
+        let px_peak = en.px[kx];
+        let fx = (kx as f64 + parabolic(en.px[kx - 1], px_peak, en.px[kx + 1])) * df;
+        let x_line =
+            px_peak > threshold * floor_x && 2.0 * px_peak.sqrt() / en.taper_sum >= min_amp;
+
+        // Dominant line of the full spectrum of z = x + i·y, either sign.
+        let kz = argmax(&en.pz[kmin..=n - kmin]) + kmin;
+        let pz_peak = en.pz[kz];
+        let z_line = pz_peak > threshold * floor_z && pz_peak.sqrt() / en.taper_sum >= min_amp;
+        let around = |k: usize| en.pz[k - 1] + en.pz[k] + en.pz[(k + 1) % n];
+        let p_here = around(kz);
+        let p_mirror = around(n - kz);
+        let direction = if p_here + p_mirror > 0.0 {
+            (p_here - p_mirror) / (p_here + p_mirror)
+        } else {
+            0.0
+        };
+        let kz_signed = if kz <= n / 2 {
+            kz as f64
+        } else {
+            kz as f64 - n as f64
+        };
+        let fz = (kz_signed + parabolic(en.pz[kz - 1], pz_peak, en.pz[(kz + 1) % n])) * df;
+        let whirl = z_line && direction.abs() > DIRECTIONAL;
+
+        // Window statistics, noise corrected.
+        let mx = acc.x / lf;
+        let my = acc.y / lf;
+        let var_x = (acc.xx / lf - mx * mx).max(0.0);
+        let mean_r = acc.r / lf;
+        // Rice: E[r] ≈ s + σ²/(2s) for a point at radius s under 2-D noise σ per axis;
+        // inverted, s = (E + sqrt(E² − 2σ²))/2.
+        let radius = 0.5 * (mean_r + (mean_r * mean_r - 2.0 * sigma2).max(0.0).sqrt());
+        let rho = radius / c;
+        let amp = (2.0 * (var_x - sigma2).max(0.0)).sqrt() / c;
+        let centroid = (mx * mx + my * my).sqrt() / c;
+
+        // The paper's rule on the same window.
+        let paper = paper_rule(mean_r / c, fx, s);
+
+        // Full identifier.
+        let (raw, conf, score) = if rho < s.no_touchdown_ratio {
+            (
+                OrbitClass::NoTouchdown,
+                margin(s.no_touchdown_ratio - rho),
+                0.0,
+            )
+        } else if rho < s.contact_ratio {
+            let d = (rho - s.no_touchdown_ratio).min(s.contact_ratio - rho);
+            (OrbitClass::RubBouncing, margin(d), 0.0)
+        } else {
+            let mut votes = 0.0;
+            let mut count = 0.0;
+            if x_line {
+                votes += freq_vote(fx, s.split_frequency);
+                count += 1.0;
+            }
+            if z_line {
+                votes += if whirl {
+                    freq_vote(fz, s.split_frequency)
+                } else {
+                    PLANAR_VOTE
+                };
+                count += 1.0;
+            }
+            votes += ((amp - s.amplitude_split) / SHAPE_VOTE_WIDTH).tanh();
+            votes += ((s.centroid_split - centroid) / SHAPE_VOTE_WIDTH).tanh();
+            count += 2.0;
+            let score = votes / count;
+            let class = if score > 0.0 {
+                OrbitClass::FullRub
+            } else {
+                OrbitClass::Pendulum
+            };
+            let conf = margin(rho - s.contact_ratio) * (0.5 + 0.5 * score.abs());
+            (class, conf, score)
+        };
+
+        // Debounce.
+        let d = &mut st.decision;
+        let db = &mut st.debounce;
+        d.ready = true;
+        d.class = db.update(d.class, raw, s.hysteresis);
+        d.raw_class = raw;
+        d.paper_class = paper;
+        d.mean_radius_ratio = rho;
+        d.dominant_frequency = if x_line { fx } else { 0.0 };
+        d.whirl_frequency = if whirl { fz } else { 0.0 };
+        d.horizontal_amplitude_ratio = amp;
+        d.centroid_ratio = centroid;
+        d.noise_std = sigma2.sqrt();
+        d.full_rub_score = score;
+        d.confidence = if raw == d.class { conf } else { 1.0 - conf }.clamp(0.0, 1.0);
+        d.analyses += 1;
+    }
+}
+
+/// Confidence of a threshold decision taken at distance `d ≥ 0` from the threshold: 0.5 at
+/// the threshold, → 1 far from it.
+fn margin(d: f64) -> f64 {
+    0.5 + 0.5 * (d.max(0.0) / RADIUS_MARGIN_WIDTH).tanh()
+}
+
+/// Vote of a line at `f` (Hz, either sign) for full rub: +1 well above the split, −1 well
+/// below, `tanh(1.5·log₂(|f|/split))`.
+fn freq_vote(f: f64, split: f64) -> f64 {
+    let f = f.abs().max(1e-9 * split);
+    (FREQ_VOTE_GAIN * (f / split).log2()).tanh()
+}
+
+/// Index of the largest element (the first of equals).
+fn argmax(v: &[f64]) -> usize {
+    let mut best = 0;
+    let mut top = f64::NEG_INFINITY;
+    for (i, &p) in v.iter().enumerate() {
+        if p > top {
+            top = p;
+            best = i;
+        }
+    }
+    best
+}
+
+/// Offset (in bins, within ±½) of the vertex of the parabola through the logarithms of a
+/// peak and its neighbours.
+fn parabolic(left: f64, mid: f64, right: f64) -> f64 {
+    if left <= 0.0 || mid <= 0.0 || right <= 0.0 {
+        return 0.0;
+    }
+    let (a, b, c) = (left.ln(), mid.ln(), right.ln());
+    let den = a - 2.0 * b + c;
+    if den >= 0.0 {
+        return 0.0;
+    }
+    (0.5 * (a - c) / den).clamp(-0.5, 0.5)
+}
+
+/// Mean power of the noise in a periodogram, robust to the few bins that carry lines.
+///
+/// The periodogram of white Gaussian noise is exponentially distributed with mean μ. The
+/// estimate is an iterated clipped mean: keep the bins below `T·μ` (T = 4), whose mean is
+/// `κ·μ` with `κ = (1 − (1 + T)e^−T)/(1 − e^−T)`, divide by κ, repeat until it settles.
+pub(crate) fn noise_floor(p: &[f64]) -> f64 {
+    const T: f64 = 4.0;
+    // (1 − 5 e^−4)/(1 − e^−4)
+    let kappa = (1.0 - 5.0 * (-T).exp()) / (1.0 - (-T).exp());
+    let mut mu = p.iter().sum::<f64>() / p.len() as f64;
+    for _ in 0..8 {
+        let lim = T * mu;
+        let (mut sum, mut cnt) = (0.0, 0usize);
+        for &v in p {
+            if v <= lim {
+                sum += v;
+                cnt += 1;
+            }
+        }
+        if cnt == 0 {
+            break;
+        }
+        let next = sum / cnt as f64 / kappa;
+        let settled = (mu - next).abs() <= 1e-3 * mu;
+        mu = next;
+        if settled {
+            break;
+        }
+    }
+    mu
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,499 @@
+use super::*;
+use crate::synth::{self, Rng, Signal};
+use core::f64::consts::TAU;
+
+const C: f64 = 0.25e-3;
+const FS: f64 = 10e3;
+
+fn settings() -> Settings {
+    Settings::derived(C, FS)
+}
+
+/// Runs the signal through a fresh detector; returns the decision after each analysis.
+fn run(sig: &Signal, s: &Settings) -> Vec<Decision> {
+    let mut det = Detector::new(s.clone()).unwrap();
+    let mut out = Vec::new();
+    for (&x, &y) in sig.x.iter().zip(&sig.y) {
+        if det.push(x, y) {
+            out.push(*det.decision());
+        }
+    }
+    out
+}
+
+fn last(sig: &Signal) -> Decision {
+    *run(sig, &settings()).last().expect("no analysis")
+}
+
+fn bin() -> f64 {
+    FS / settings().fft_len() as f64
+}
+
+#[test]
+fn pure_tone_in_x_gives_its_frequency_within_one_bin() {
+    for f in [23.7, 37.3, 123.4, 700.0, 2101.9] {
+        let sig = Signal {
+            x: (0..3000)
+                .map(|i| 0.3 * C * (TAU * f * i as f64 / FS).sin())
+                .collect(),
+            y: vec![-C; 3000],
+            sample_rate: FS,
+        };
+        let d = last(&sig);
+        assert!(
+            (d.dominant_frequency - f).abs() < bin(),
+            "{f}: {}",
+            d.dominant_frequency
+        );
+        assert!((d.horizontal_amplitude_ratio - 0.3).abs() < 0.01);
+    }
+}
+
+#[test]
+fn circle_traversed_backward_gives_a_negative_whirl_frequency() {
+    for f in [-700.0, -150.0, 200.0, 1200.0] {
+        let d = last(&synth::full_rub(C, FS, 0.5, f, 1.0));
+        assert!(
+            (d.whirl_frequency - f).abs() < bin(),
+            "{f}: {}",
+            d.whirl_frequency
+        );
+        assert!((d.dominant_frequency - f.abs()).abs() < bin());
+        assert_eq!(d.class, OrbitClass::FullRub, "{f}");
+        assert_eq!(d.paper_class, OrbitClass::FullRub);
+        assert!((d.mean_radius_ratio - 1.0).abs() < 1e-9);
+        assert!(d.centroid_ratio < 0.02, "{}", d.centroid_ratio);
+        assert!(
+            (d.horizontal_amplitude_ratio - 1.0).abs() < 0.02,
+            "{}",
+            d.horizontal_amplitude_ratio
+        );
+        assert!(d.confidence > 0.9, "{}", d.confidence);
+    }
+}
+
+#[test]
+fn constant_radius_below_the_clearance_is_bouncing() {
+    let d = last(&synth::full_rub(C, FS, 0.5, 200.0, 0.8));
+    assert_eq!(d.class, OrbitClass::RubBouncing);
+    assert!((d.mean_radius_ratio - 0.8).abs() < 1e-9);
+    let d = last(&synth::levitated(C, FS, 0.5, 0.0, 0.0).then(&Signal {
+        x: vec![0.0; 5000],
+        y: vec![-0.8 * C; 5000],
+        sample_rate: FS,
+    }));
+    assert_eq!(d.class, OrbitClass::RubBouncing);
+}
+
+#[test]
+fn rotor_resting_at_the_bottom_is_a_pendulum_of_zero_amplitude() {
+    let d = last(&synth::resting(C, FS, 0.5));
+    assert_eq!(d.class, OrbitClass::Pendulum);
+    assert_eq!(d.dominant_frequency, 0.0);
+    assert_eq!(d.whirl_frequency, 0.0);
+    assert!((d.centroid_ratio - 1.0).abs() < 1e-12);
+    assert!(d.full_rub_score < -0.9);
+}
+
+#[test]
+fn centred_rotor_is_no_touchdown() {
+    let d = last(&synth::levitated(C, FS, 0.5, 0.1, 200.0));
+    assert_eq!(d.class, OrbitClass::NoTouchdown);
+    assert!(d.ready && d.confidence > 0.99);
+}
+
+#[test]
+fn pendulum_swing_is_pendulum_at_its_frequency() {
+    let s = settings();
+    let d = last(&synth::pendulum(C, FS, 0.5, 0.3, s.pendulum_frequency));
+    assert_eq!(d.class, OrbitClass::Pendulum);
+    assert_eq!(d.paper_class, OrbitClass::Pendulum);
+    assert!((d.dominant_frequency - s.pendulum_frequency).abs() < bin());
+    assert_eq!(d.whirl_frequency, 0.0, "a planar swing has no whirl");
+    assert!(
+        (d.horizontal_amplitude_ratio - 0.29).abs() < 0.02,
+        "{}",
+        d.horizontal_amplitude_ratio
+    );
+}
+
+#[test]
+fn bouncing_is_bouncing() {
+    for seed in 1..5 {
+        let d = last(&synth::bouncing(C, FS, 1.0, 0.3, seed));
+        assert_eq!(d.class, OrbitClass::RubBouncing, "seed {seed}: {d:?}");
+    }
+}
+
+#[test]
+fn not_ready_until_the_first_window_and_debounced_afterwards() {
+    let s = settings();
+    let mut det = Detector::new(s.clone()).unwrap();
+    let sig = synth::full_rub(C, FS, 1.0, -700.0, 1.0);
+    let mut analyses: usize = 0;
+    for (i, (&x, &y)) in sig.x.iter().zip(&sig.y).enumerate() {
+        let done = det.push(x, y);
+        if i + 1 < s.window_len {
+            assert!(!done && !det.decision().ready);
+        }
+        if done {
+            analyses += 1;
+            let d = det.decision();
+            assert_eq!(d.raw_class, OrbitClass::FullRub);
+            // The first class must win `hysteresis` analyses too.
+            let want = if analyses < s.hysteresis as usize {
+                OrbitClass::NoTouchdown
+            } else {
+                OrbitClass::FullRub
+            };
+            assert_eq!(d.class, want, "analysis {analyses}");
+        }
+    }
+    assert_eq!(det.decision().analyses, analyses as u64);
+    assert_eq!(
+        analyses,
+        1 + (sig.len() - s.window_len) / s.hop,
+        "one analysis at fill, then one per hop"
+    );
+}
+
+#[test]
+fn alternating_raw_classes_do_not_chatter() {
+    use OrbitClass::*;
+    let mut db = Debounce::default();
+    let mut class = NoTouchdown;
+    let k = 3;
+    // Alternation and runs shorter than k never switch.
+    for raw in [
+        Pendulum, FullRub, Pendulum, FullRub, FullRub, Pendulum, Pendulum,
+    ] {
+        class = db.update(class, raw, k);
+        assert_eq!(class, NoTouchdown);
+    }
+    // The third consecutive win switches (the two before it already counted).
+    assert_eq!(db.update(class, Pendulum, k), Pendulum);
+    class = Pendulum;
+    // A win of the reported class clears the streak.
+    for raw in [FullRub, FullRub, Pendulum, FullRub, FullRub] {
+        class = db.update(class, raw, k);
+        assert_eq!(class, Pendulum);
+    }
+    assert_eq!(db.update(class, FullRub, k), FullRub);
+    // k = 1 follows every analysis.
+    let mut db = Debounce::default();
+    assert_eq!(db.update(Pendulum, RubBouncing, 1), RubBouncing);
+}
+
+#[test]
+fn transition_is_reported_within_two_windows() {
+    let s = settings();
+    let pend = synth::pendulum(C, FS, 1.0, 0.3, s.pendulum_frequency);
+    let rub = synth::full_rub(C, FS, 1.0, -700.0, 1.0);
+    let sig = pend.clone().then(&rub);
+    let mut det = Detector::new(s.clone()).unwrap();
+    let mut switched = None;
+    for (i, (&x, &y)) in sig.x.iter().zip(&sig.y).enumerate() {
+        det.push(x, y);
+        if i >= pend.len() && switched.is_none() && det.decision().class == OrbitClass::FullRub {
+            switched = Some(i - pend.len());
+        }
+    }
+    let lat = switched.expect("never switched");
+    assert!(lat <= 2 * s.window_len, "latency {lat} samples");
+}
+
+#[test]
+fn fft_path_matches_a_naive_dft() {
+    // A tiny window so that the naive DFT is cheap; window 100 → FFT 128 (zero padded).
+    let mut s = settings();
+    s.window_len = 100;
+    s.hop = 25;
+    let mut det = Detector::new(s.clone()).unwrap();
+    let mut rng = Rng::new(42);
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    for _ in 0..(100 + 3 * 25) {
+        let (x, y) = (C * rng.gaussian(), C * (rng.gaussian() - 1.0));
+        xs.push(x);
+        ys.push(y);
+        det.push(x, y);
+    }
+    // The last analysis saw the final 100 samples.
+    let wx = &xs[xs.len() - 100..];
+    let wy = &ys[ys.len() - 100..];
+    let mx = wx.iter().sum::<f64>() / 100.0;
+    let my = wy.iter().sum::<f64>() / 100.0;
+    let n = 128;
+    let scale = det.engine.buf.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    for k in 0..n {
+        let mut acc = Complex64::new(0.0, 0.0);
+        for i in 0..100 {
+            let w = s.taper.weight(i, 100);
+            let z = Complex64::new((wx[i] - mx) * w, (wy[i] - my) * w);
+            acc += z * Complex64::from_polar(1.0, -TAU * (k * i) as f64 / n as f64);
+        }
+        let got = det.engine.buf[k];
+        assert!(
+            (got - acc).norm() <= 1e-12 * scale,
+            "bin {k}: {got} vs {acc}"
+        );
+        assert!((det.engine.pz[k] - acc.norm_sqr()).abs() <= 1e-12 * scale * scale);
+    }
+    // The spectrum of x alone from the full spectrum.
+    for k in 0..=n / 2 {
+        let mut acc = Complex64::new(0.0, 0.0);
+        for (i, &x) in wx.iter().enumerate() {
+            let w = s.taper.weight(i, 100);
+            acc += (x - mx) * w * Complex64::from_polar(1.0, -TAU * (k * i) as f64 / n as f64);
+        }
+        assert!(
+            (det.engine.px[k] - acc.norm_sqr()).abs() <= 1e-12 * scale * scale,
+            "x bin {k}"
+        );
+    }
+}
+
+#[test]
+fn dirty_scratch_and_work_buffers_do_not_change_results() {
+    let s = settings();
+    let mut sig = synth::pendulum(C, FS, 0.6, 0.3, s.pendulum_frequency);
+    synth::add_noise_snr(&mut sig, 15.0, 3);
+    let mut clean = Detector::new(s.clone()).unwrap();
+    let mut dirty = Detector::new(s).unwrap();
+    let mut rng = Rng::new(9);
+    for (&x, &y) in sig.x.iter().zip(&sig.y) {
+        let a = clean.push(x, y);
+        let b = dirty.push(x, y);
+        assert_eq!(a, b);
+        assert_eq!(clean.decision(), dirty.decision());
+        // Fill every work buffer with garbage between samples.
+        let e = &mut dirty.engine;
+        for z in e.scratch.iter_mut().chain(e.buf.iter_mut()) {
+            *z = Complex64::new(rng.gaussian() * 1e9, f64::NAN);
+        }
+        e.pz.fill(f64::INFINITY);
+        e.px.fill(-1.0);
+    }
+}
+
+#[test]
+fn serde_round_trip_continues_bit_identically() {
+    let s = settings();
+    let mut sig = synth::full_rub(C, FS, 0.6, -650.0, 1.0);
+    synth::add_noise_snr(&mut sig, 12.0, 5);
+    let mut det = Detector::new(s).unwrap();
+    let half = sig.len() / 2 + 17;
+    for i in 0..half {
+        det.push(sig.x[i], sig.y[i]);
+    }
+    let json = serde_json::to_string(&det).unwrap();
+    let bytes = postcard::to_stdvec(&det).unwrap();
+    let mut from_json: Detector = serde_json::from_str(&json).unwrap();
+    let mut from_bin: Detector = postcard::from_bytes(&bytes).unwrap();
+    let mut cloned = det.clone();
+    assert_eq!(from_json.state(), det.state());
+    assert_eq!(from_bin.state(), det.state());
+    for i in half..sig.len() {
+        let a = det.push(sig.x[i], sig.y[i]);
+        assert_eq!(from_json.push(sig.x[i], sig.y[i]), a);
+        assert_eq!(from_bin.push(sig.x[i], sig.y[i]), a);
+        assert_eq!(cloned.push(sig.x[i], sig.y[i]), a);
+        for other in [&from_json, &from_bin, &cloned] {
+            let (p, q) = (det.decision(), other.decision());
+            assert_eq!(p, q);
+            assert_eq!(p.confidence.to_bits(), q.confidence.to_bits());
+            assert_eq!(p.mean_radius_ratio.to_bits(), q.mean_radius_ratio.to_bits());
+        }
+    }
+    assert_eq!(from_json.state(), det.state());
+}
+
+#[test]
+fn deserialisation_rejects_inconsistent_snapshots() {
+    let det = Detector::new(settings()).unwrap();
+    let mut v: serde_json::Value = serde_json::to_value(&det).unwrap();
+    v["settings"]["window_len"] = serde_json::json!(1000);
+    let e = serde_json::from_value::<Detector>(v)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("window_len = 1000") && e.contains("1269"), "{e}");
+    let mut v: serde_json::Value = serde_json::to_value(&det).unwrap();
+    v["format"] = serde_json::json!(99);
+    let e = serde_json::from_value::<Detector>(v)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("99"), "{e}");
+    let mut v: serde_json::Value = serde_json::to_value(&det).unwrap();
+    v["settings"]["hop"] = serde_json::json!(0);
+    let e = serde_json::from_value::<Detector>(v)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("hop"), "{e}");
+}
+
+#[test]
+fn non_finite_samples_are_counted_and_ignored() {
+    let s = settings();
+    let sig = synth::pendulum(C, FS, 0.5, 0.3, s.pendulum_frequency);
+    let mut a = Detector::new(s.clone()).unwrap();
+    let mut b = Detector::new(s).unwrap();
+    for (i, (&x, &y)) in sig.x.iter().zip(&sig.y).enumerate() {
+        let ra = a.push(x, y);
+        if i % 100 == 7 {
+            assert!(!b.push(f64::NAN, y));
+            assert!(!b.push(x, f64::INFINITY));
+            assert!(!b.push(1e3, y), "1 km is 4e6 clearances: rejected");
+        }
+        let rb = b.push(x, y);
+        assert_eq!(ra, rb);
+        assert_eq!(a.decision(), b.decision());
+    }
+    assert_eq!(a.rejected(), 0);
+    assert_eq!(b.samples(), a.samples());
+    let n = sig.len().div_ceil(100) as u64;
+    assert_eq!(b.rejected(), 3 * n);
+}
+
+#[test]
+fn huge_samples_beyond_the_plausible_range_are_rejected() {
+    let mut d = Detector::new(settings()).unwrap();
+    assert!(!d.push(1e300, 0.0));
+    assert!(!d.push(0.0, -1e3));
+    assert_eq!(d.rejected(), 2);
+    assert_eq!(d.samples(), 0);
+}
+
+#[test]
+fn reset_returns_to_a_fresh_detector() {
+    let s = settings();
+    let sig = synth::bouncing(C, FS, 0.5, 0.3, 11);
+    let mut det = Detector::new(s.clone()).unwrap();
+    for (&x, &y) in sig.x.iter().zip(&sig.y) {
+        det.push(x, y);
+    }
+    det.push(f64::NAN, 0.0);
+    det.reset();
+    let fresh = Detector::new(s).unwrap();
+    assert_eq!(det.state(), fresh.state());
+    assert_eq!(*det.decision(), Decision::default());
+}
+
+#[test]
+fn running_sums_do_not_drift() {
+    let s = settings();
+    let mut det = Detector::new(s.clone()).unwrap();
+    let mut rng = Rng::new(1);
+    // Large offset swings stress cancellation in the running sums.
+    for i in 0..200_000 {
+        let off = if (i / 5000) % 2 == 0 { 0.0 } else { 100.0 * C };
+        det.push(off + C * rng.gaussian(), C * rng.gaussian());
+    }
+    let st = det.state();
+    let exact: f64 = st.xs.iter().map(|x| x * x).sum();
+    assert!(
+        (st.sums.xx - exact).abs() <= 1e-9 * exact,
+        "{} vs {exact}",
+        st.sums.xx
+    );
+}
+
+#[test]
+fn noise_floor_of_exponential_bins_with_lines() {
+    let mut rng = Rng::new(77);
+    let mut p: Vec<f64> = (0..4096).map(|_| -2.0 * rng.uniform().ln()).collect(); // mean 2
+    for k in [10, 11, 12, 500, 501] {
+        p[k] = 1e6;
+    }
+    let mu = noise_floor(&p);
+    assert!((mu / 2.0 - 1.0).abs() < 0.06, "{mu}");
+    assert_eq!(noise_floor(&[0.0; 64]), 0.0);
+}
+
+/// Share of analyses (after the debounce has had its first `hysteresis` analyses) whose
+/// class is `want`, for the full identifier and for the paper's rule.
+fn accuracy(sig: &Signal, want: OrbitClass) -> (f64, f64) {
+    let s = settings();
+    let ds = run(sig, &s);
+    let ds = &ds[s.hysteresis as usize..];
+    let n = ds.len() as f64;
+    let ok = ds.iter().filter(|d| d.class == want).count() as f64;
+    let paper = ds.iter().filter(|d| d.paper_class == want).count() as f64;
+    (ok / n, paper / n)
+}
+
+fn scenarios(seed: u64) -> Vec<(&'static str, Signal, OrbitClass)> {
+    let fp = settings().pendulum_frequency;
+    vec![
+        (
+            "levitated",
+            synth::levitated(C, FS, 1.0, 0.1, 200.0),
+            OrbitClass::NoTouchdown,
+        ),
+        (
+            "bouncing",
+            synth::bouncing(C, FS, 1.0, 0.3, seed),
+            OrbitClass::RubBouncing,
+        ),
+        (
+            "pendulum",
+            synth::pendulum(C, FS, 1.0, 0.25, 0.9 * fp),
+            OrbitClass::Pendulum,
+        ),
+        ("resting", synth::resting(C, FS, 1.0), OrbitClass::Pendulum),
+        (
+            "light bouncing",
+            synth::bouncing(C, FS, 1.0, 0.12, seed),
+            OrbitClass::RubBouncing,
+        ),
+        (
+            "wide pendulum",
+            synth::pendulum(C, FS, 1.0, 0.6, 0.8 * fp),
+            OrbitClass::Pendulum,
+        ),
+        (
+            "slow whirl",
+            synth::full_rub(C, FS, 1.0, -90.0, 1.0),
+            OrbitClass::FullRub,
+        ),
+        (
+            "backward whip",
+            synth::full_rub(C, FS, 1.0, -700.0, 1.0),
+            OrbitClass::FullRub,
+        ),
+        (
+            "forward rub",
+            synth::full_rub(C, FS, 1.0, 200.0, 1.01),
+            OrbitClass::FullRub,
+        ),
+    ]
+}
+
+#[test]
+fn accuracy_under_white_noise() {
+    // SNR on the per-axis power of the noise-free displacement (see synth::add_noise_snr).
+    for (snr, floor) in [
+        (40.0, 0.99),
+        (20.0, 0.99),
+        (10.0, 0.95),
+        (5.0, 0.0),
+        (0.0, 0.0),
+    ] {
+        for (name, clean, want) in scenarios(1) {
+            let (mut full, mut paper) = (0.0, 0.0);
+            let seeds = 4;
+            for seed in 0..seeds {
+                let mut sig = clean.clone();
+                synth::add_noise_snr(&mut sig, snr, 1000 + seed);
+                let (a, p) = accuracy(&sig, want);
+                full += a / seeds as f64;
+                paper += p / seeds as f64;
+            }
+            eprintln!(
+                "SNR {snr:>4} dB {name:<14} identifier {:6.1} %  paper rule {:6.1} %",
+                100.0 * full,
+                100.0 * paper
+            );
+            assert!(full >= floor, "{name} at {snr} dB: {full}");
+        }
+    }
+}

@@ -1,0 +1,377 @@
+//! Settings of the detector and their physics-derived defaults.
+//!
+//! See the crate-level documentation for the derivation of every default.
+
+use core::fmt;
+
+use serde::{Deserialize, Serialize};
+
+/// Standard gravity, m/s².
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// Number of pendulum periods the default window covers.
+///
+/// A Hann window of duration `T_w` has a main lobe of half-width `2/T_w`; the residual of the
+/// removed mean leaks into that lobe. With `T_w = 4/f_p` the lobe ends at `f_p/2`, half the
+/// pendulum frequency, so the pendulum line is clear of it.
+pub const WINDOW_PENDULUM_PERIODS: f64 = 4.0;
+
+/// Ratio of the frequency split between pendulum and full rub to the pendulum frequency.
+///
+/// A rotor that stays in contact all the way round a bore of radius `c` needs a centripetal
+/// acceleration `c·ω²` at least `g` at the top, i.e. `|ω| ≥ sqrt(g/c) = 2π·f_p`; a pendulum
+/// swings at `f_p` or below (`sqrt(2g/(3c))` for a solid rotor rolling in a fixed bush, lower
+/// for large swings and for `c_eff > c`). Factor 2 puts the split at an octave above the
+/// pendulum, where a full rub still presses on the race with `(4 − 1)·m·g` at the top.
+pub const SPLIT_OVER_PENDULUM: f64 = 2.0;
+
+/// False-alarm probability of the spectral line test per analysis (per spectrum).
+pub const LINE_FALSE_ALARM: f64 = 1e-3;
+
+/// Taper applied to the window before the FFT.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Taper {
+    /// No taper (`w[n] = 1`). Sharpest lines, worst leakage (−13 dB side lobes).
+    Rectangular = 0,
+    /// Hann taper `w[n] = sin²(π (n + ½) / L)`: −31 dB side lobes, main lobe ±2 bins of
+    /// `1/T_w`.
+    #[default]
+    Hann = 1,
+}
+
+impl Taper {
+    /// The integer code (0 rectangular, 1 Hann) used by the FMU parameter `taper`.
+    pub const fn code(self) -> i32 {
+        self as i32
+    }
+
+    /// The taper with the given code.
+    pub const fn from_code(code: i32) -> Option<Taper> {
+        match code {
+            0 => Some(Taper::Rectangular),
+            1 => Some(Taper::Hann),
+            _ => None,
+        }
+    }
+
+    /// The weight of sample `n` of a window of `len` samples.
+    pub fn weight(self, n: usize, len: usize) -> f64 {
+        match self {
+            Taper::Rectangular => 1.0,
+            Taper::Hann => {
+                let s = (core::f64::consts::PI * (n as f64 + 0.5) / len as f64).sin();
+                s * s
+            }
+        }
+    }
+}
+
+/// Everything the detector needs to know; the field names are the FMU parameter names.
+///
+/// Build it with [`Settings::derived`] and change what you need; [`Settings::validate`] says
+/// which value is out of range. Lengths are in samples, frequencies in Hz, lengths of the
+/// orbit in metres, ratios are relative to the clearance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// Radial clearance `c` of the touchdown bearing, m.
+    pub clearance: f64,
+    /// Sample rate `f_s` of the displacement signals, Hz.
+    pub sample_rate: f64,
+    /// Expected pendulum frequency `f_p`, Hz. Default `sqrt(g/c)/2π` with standard gravity
+    /// (31.5 Hz at c = 0.25 mm). Set it to `sqrt(g/c_eff)/2π` when the support is soft.
+    /// Informational: the window length and `split_frequency` are derived from it.
+    pub pendulum_frequency: f64,
+    /// Analysis window length `L`, samples. Default `ceil(4·f_s/f_p)` (four pendulum
+    /// periods, at least 32). The FFT size is the next power of two ≥ `L` (zero padded).
+    pub window_len: usize,
+    /// Hop between analyses, samples (1 ≤ hop ≤ window_len). Default `L/4`: with
+    /// `hysteresis = 3` a new class is reported `L + 2·hop = 1.5 L` samples after it starts,
+    /// within the two-window latency target.
+    pub hop: usize,
+    /// Taper applied before the FFT. Default Hann.
+    pub taper: Taper,
+    /// Mean radius ratio below which the rotor is taken as centred (no touchdown), 1.
+    /// Default 0.5: the ISO 14839-2 zone C/D limit for a levitated rotor is half the minimum
+    /// clearance; a rotor on its touchdown bearing has a mean radius well above it (the
+    /// bouncing of the reference model stays at 0.79–0.93).
+    pub no_touchdown_ratio: f64,
+    /// Mean radius ratio at and above which the rotor is taken as in permanent contact, 1;
+    /// between `no_touchdown_ratio` and this, combined rub and bouncing. Default 0.96: in
+    /// contact `r = c + δ ≥ c`, so the noise-corrected mean is ≥ 1; the 4 % margin is six
+    /// standard errors of the mean of L = 1269 samples at SNR 10 dB (σ ≈ 0.22 c per axis,
+    /// standard error ≈ 0.006 c) and stays above the bouncing of the reference model (≤ 0.93).
+    pub contact_ratio: f64,
+    /// Frequency separating pendulum (below) from full rub (above), Hz. Default `2·f_p`
+    /// (see [`SPLIT_OVER_PENDULUM`]).
+    pub split_frequency: f64,
+    /// Horizontal amplitude ratio `A_h = sqrt(2·var(x))/c` separating pendulum (below) from
+    /// full rub (above), 1. Default `sin 45° ≈ 0.707`: a full rub round the bore gives
+    /// `A_h = 1`; a pendulum swinging by ±φ₀ gives at most `sin φ₀`, and swings beyond 45°
+    /// would leave the race near the top of the arc at the speeds seen in touchdowns.
+    pub amplitude_split: f64,
+    /// Orbit-centre ratio `|mean(x + i·y)|/c` below which the orbit is taken as centred
+    /// (full rub), 1. Default `J0(π/2)/2 ≈ 0.236`: a pendulum arc of amplitude φ₀ ≤ 90° keeps
+    /// its centre at `c·J0(φ₀) ≥ 0.47 c` below the bore centre; a whirl round the bore is
+    /// centred (0). The default is half the smallest pendulum value.
+    pub centroid_split: f64,
+    /// Power ratio a spectral line must exceed over the estimated noise floor, 1. Default
+    /// `ln(N/p_fa)` with `N` the FFT size and `p_fa = 1e-3`: the periodogram of white
+    /// Gaussian noise is exponentially distributed, so the chance that any of the `N` bins
+    /// exceeds the threshold is `N·exp(−T) = p_fa` (≈ 14.5, 11.6 dB for N = 2048).
+    pub peak_threshold: f64,
+    /// Smallest amplitude a spectral line must have to count, m. Default `1e-3·c` (0.25 µm
+    /// at c = 0.25 mm, the resolution of an eddy-current displacement sensor); stops
+    /// rounding-level ripple of noise-free signals from being read as a line.
+    pub min_line_amplitude: f64,
+    /// Hysteresis: a new class replaces the reported one only after winning this many
+    /// consecutive analyses, 1. Default 3: if single analyses err independently with
+    /// probability p, a false switch needs p³ (1.25e-4 for p = 5 %).
+    pub hysteresis: u32,
+}
+
+/// A setting that is out of range: which one, the value that arrived, what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SettingsError {
+    /// The field name (the FMU parameter name).
+    pub name: &'static str,
+    /// The value that arrived.
+    pub value: f64,
+    /// What was expected, in words.
+    pub expected: String,
+}
+
+impl fmt::Display for SettingsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "setting `{}` = {} is out of range: expected {}",
+            self.name, self.value, self.expected
+        )
+    }
+}
+
+impl std::error::Error for SettingsError {}
+
+/// Smallest window the detector accepts, samples.
+pub const MIN_WINDOW: usize = 16;
+/// Largest window the detector accepts, samples (2^20).
+pub const MAX_WINDOW: usize = 1 << 20;
+
+impl Settings {
+    /// The physics-derived defaults for a bearing of radial clearance `clearance` (m) sampled
+    /// at `sample_rate` (Hz). See each field for its derivation. The result may still fail
+    /// [`validate`](Self::validate) if the inputs themselves are out of range.
+    pub fn derived(clearance: f64, sample_rate: f64) -> Settings {
+        let pendulum_frequency = pendulum_frequency(clearance, STANDARD_GRAVITY);
+        let window = (WINDOW_PENDULUM_PERIODS * sample_rate / pendulum_frequency).ceil();
+        let window_len = if window.is_finite() && window > 0.0 {
+            (window as usize).clamp(32, MAX_WINDOW)
+        } else {
+            MIN_WINDOW
+        };
+        let hop = (window_len / 4).max(1);
+        let fft_len = window_len.next_power_of_two();
+        Settings {
+            clearance,
+            sample_rate,
+            pendulum_frequency,
+            window_len,
+            hop,
+            taper: Taper::Hann,
+            no_touchdown_ratio: 0.5,
+            contact_ratio: 0.96,
+            split_frequency: SPLIT_OVER_PENDULUM * pendulum_frequency,
+            amplitude_split: core::f64::consts::FRAC_1_SQRT_2,
+            centroid_split: 0.236,
+            peak_threshold: (fft_len as f64 / LINE_FALSE_ALARM).ln(),
+            min_line_amplitude: 1e-3 * clearance,
+            hysteresis: 3,
+        }
+    }
+
+    /// The FFT size: the next power of two ≥ `window_len`, samples.
+    pub fn fft_len(&self) -> usize {
+        self.window_len.next_power_of_two()
+    }
+
+    /// Checks every setting; the first one out of range is reported.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        fn err(name: &'static str, value: f64, expected: impl Into<String>) -> SettingsError {
+            SettingsError {
+                name,
+                value,
+                expected: expected.into(),
+            }
+        }
+        let pos = |name: &'static str, v: f64, what: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(err(name, v, format!("a finite {what} > 0")))
+            }
+        };
+        pos("clearance", self.clearance, "clearance in m")?;
+        if self.clearance > 1.0 {
+            return Err(err(
+                "clearance",
+                self.clearance,
+                "a clearance in metres ≤ 1 m (was it given in mm or µm?)",
+            ));
+        }
+        pos("sample_rate", self.sample_rate, "sample rate in Hz")?;
+        pos(
+            "pendulum_frequency",
+            self.pendulum_frequency,
+            "frequency in Hz",
+        )?;
+        if !(MIN_WINDOW..=MAX_WINDOW).contains(&self.window_len) {
+            return Err(err(
+                "window_len",
+                self.window_len as f64,
+                format!("a window of {MIN_WINDOW} to {MAX_WINDOW} samples"),
+            ));
+        }
+        if self.hop < 1 || self.hop > self.window_len {
+            return Err(err(
+                "hop",
+                self.hop as f64,
+                format!("a hop of 1 to window_len = {} samples", self.window_len),
+            ));
+        }
+        if !(self.no_touchdown_ratio.is_finite() && self.no_touchdown_ratio > 0.0) {
+            return Err(err(
+                "no_touchdown_ratio",
+                self.no_touchdown_ratio,
+                "a finite ratio > 0",
+            ));
+        }
+        if !(self.contact_ratio.is_finite()
+            && self.contact_ratio > self.no_touchdown_ratio
+            && self.contact_ratio <= 1.5)
+        {
+            return Err(err(
+                "contact_ratio",
+                self.contact_ratio,
+                format!(
+                    "a ratio above no_touchdown_ratio = {} and ≤ 1.5",
+                    self.no_touchdown_ratio
+                ),
+            ));
+        }
+        let nyquist = 0.5 * self.sample_rate;
+        if !(self.split_frequency.is_finite()
+            && self.split_frequency > 0.0
+            && self.split_frequency < nyquist)
+        {
+            return Err(err(
+                "split_frequency",
+                self.split_frequency,
+                format!("a frequency between 0 and the Nyquist frequency {nyquist} Hz"),
+            ));
+        }
+        if !(self.amplitude_split.is_finite()
+            && self.amplitude_split > 0.0
+            && self.amplitude_split < 2.0)
+        {
+            return Err(err(
+                "amplitude_split",
+                self.amplitude_split,
+                "a ratio between 0 and 2",
+            ));
+        }
+        if !(self.centroid_split.is_finite()
+            && self.centroid_split > 0.0
+            && self.centroid_split < 1.0)
+        {
+            return Err(err(
+                "centroid_split",
+                self.centroid_split,
+                "a ratio between 0 and 1",
+            ));
+        }
+        if !(self.peak_threshold.is_finite() && self.peak_threshold >= 1.0) {
+            return Err(err(
+                "peak_threshold",
+                self.peak_threshold,
+                "a finite power ratio ≥ 1",
+            ));
+        }
+        if !(self.min_line_amplitude.is_finite() && self.min_line_amplitude >= 0.0) {
+            return Err(err(
+                "min_line_amplitude",
+                self.min_line_amplitude,
+                "a finite amplitude in m ≥ 0",
+            ));
+        }
+        if !(1..=1000).contains(&self.hysteresis) {
+            return Err(err(
+                "hysteresis",
+                self.hysteresis as f64,
+                "1 to 1000 consecutive analyses",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Small-swing pendulum frequency `sqrt(g/c)/2π` of a rotor rolling in a bore of clearance
+/// `clearance` (m) under gravity `gravity` (m/s²), Hz.
+pub fn pendulum_frequency(clearance: f64, gravity: f64) -> f64 {
+    (gravity / clearance).sqrt() / (2.0 * core::f64::consts::PI)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derived_defaults_for_the_reference_rotor() {
+        let s = Settings::derived(0.25e-3, 10e3);
+        assert!((s.pendulum_frequency - 31.52).abs() < 0.01);
+        assert_eq!(s.window_len, 1269);
+        assert_eq!(s.hop, 317);
+        assert_eq!(s.fft_len(), 2048);
+        assert!((s.split_frequency - 63.04).abs() < 0.02);
+        assert!((s.peak_threshold - 14.53).abs() < 0.01);
+        s.validate().unwrap();
+    }
+
+    #[test]
+    fn validation_names_the_setting_the_value_and_the_expectation() {
+        let mut s = Settings::derived(0.25e-3, 10e3);
+        s.hop = 0;
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.name, "hop");
+        let text = e.to_string();
+        assert!(
+            text.contains("hop") && text.contains('0') && text.contains("1269"),
+            "{text}"
+        );
+
+        let mut s = Settings::derived(0.25e-3, 10e3);
+        s.clearance = f64::NAN;
+        assert_eq!(s.validate().unwrap_err().name, "clearance");
+        let mut s = Settings::derived(0.25, 10e3);
+        s.clearance = 250.0;
+        assert!(s.validate().unwrap_err().expected.contains("mm"));
+        let mut s = Settings::derived(0.25e-3, 10e3);
+        s.contact_ratio = 0.4;
+        assert_eq!(s.validate().unwrap_err().name, "contact_ratio");
+        let mut s = Settings::derived(0.25e-3, 10e3);
+        s.split_frequency = 6000.0;
+        assert_eq!(s.validate().unwrap_err().name, "split_frequency");
+        let mut s = Settings::derived(0.25e-3, 10e3);
+        s.hysteresis = 0;
+        assert_eq!(s.validate().unwrap_err().name, "hysteresis");
+        assert!(Settings::derived(-1.0, 10e3).validate().is_err());
+        assert!(Settings::derived(0.25e-3, 0.0).validate().is_err());
+    }
+
+    #[test]
+    fn taper_codes_round_trip() {
+        for t in [Taper::Rectangular, Taper::Hann] {
+            assert_eq!(Taper::from_code(t.code()), Some(t));
+        }
+        assert_eq!(Taper::from_code(2), None);
+    }
+}

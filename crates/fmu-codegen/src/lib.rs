@@ -491,10 +491,10 @@ pub fn check(md: ModelDescription) -> Result<Checked, String> {
                 "{at}: min/max only apply to Real and Integer variables"
             ));
         }
-        if let (Some(a), Some(b)) = (min, max) {
-            if a > b {
-                errors.push(format!("{at}: min = {a} is above max = {b}"));
-            }
+        if let (Some(a), Some(b)) = (min, max)
+            && a > b
+        {
+            errors.push(format!("{at}: min = {a} is above max = {b}"));
         }
         if let Some(s) = &attrs.start {
             let start_check = match kind {
@@ -889,5 +889,141 @@ pub fn build(log_categories: &[&str]) {
             eprintln!("error: {}: {e}", xml.display());
             std::process::exit(1);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = include_str!("../../fmu-export/tests/test_model.xml");
+    const CATEGORIES: [&str; 6] = [
+        "logEvents",
+        "logStatusWarning",
+        "logStatusDiscard",
+        "logStatusError",
+        "logStatusFatal",
+        "logAll",
+    ];
+
+    fn errors_of(xml: &str) -> String {
+        match check(parse(xml).expect("parses")) {
+            Ok(c) => match check_capabilities(&c, &CATEGORIES) {
+                Ok(()) => String::new(),
+                Err(e) => e,
+            },
+            Err(e) => e,
+        }
+    }
+
+    #[test]
+    fn the_test_model_is_valid_and_generates() {
+        assert_eq!(errors_of(GOOD), "");
+        let checked = check(parse(GOOD).unwrap()).unwrap();
+        assert_eq!(checked.variables.len(), 10);
+        let code = generate(&checked, "::fmu_export");
+        assert!(code.contains("pub const GAIN: u32 = 1;"));
+        assert!(code.contains("gain: 1.0,"));
+        assert!(code.contains("label: ::std::string::String::from(\"test\"),"));
+        assert!(code.contains("min: Some(0.0), max: Some(100.0)"));
+    }
+
+    /// Each edit breaks one rule; the message must name it.
+    #[test]
+    fn disagreements_are_caught() {
+        let cases: &[(&str, &str, &str)] = &[
+            (
+                r#"<Integer/></ScalarVariable>"#,
+                r#"<Integer/><Real/></ScalarVariable>"#,
+                "exactly one type element",
+            ),
+            (
+                r#"name="steps" valueReference="3" causality="output" variability="discrete""#,
+                r#"name="steps" valueReference="3" causality="output" variability="continuous""#,
+                "cannot be continuous",
+            ),
+            (
+                r#"<Real start="0" unit="m"/>"#,
+                r#"<Real unit="m"/>"#,
+                "start value is required",
+            ),
+            (
+                r#"name="y" valueReference="2" causality="output" variability="continuous"><Real unit="m"/>"#,
+                r#"name="y" valueReference="2" causality="output" variability="continuous"><Real start="1" unit="m"/>"#,
+                "must not have a start",
+            ),
+            (
+                r#"valueReference="5""#,
+                r#"valueReference="2""#,
+                "already used",
+            ),
+            (
+                r#"<Unknown index="5"/>
+    </Outputs>"#,
+                "</Outputs>",
+                "<Outputs> lists indices",
+            ),
+            (
+                r#"<Outputs>
+      <Unknown index="3"/>"#,
+                r#"<Outputs>
+      <Unknown index="2"/>"#,
+                "<Outputs> lists indices",
+            ),
+            (
+                r#"<InitialUnknowns>
+      <Unknown index="3"/>"#,
+                "<InitialUnknowns>",
+                "<InitialUnknowns> lists",
+            ),
+            (
+                r#"unit="1/s""#,
+                r#"unit="rad/s""#,
+                "not declared in <UnitDefinitions>",
+            ),
+            (r#"name="gain""#, r#"name="Gain""#, "snake_case"),
+            (r#"name="gain""#, r#"name="u""#, "declared twice"),
+            (
+                r#"causality="parameter" variability="tunable""#,
+                r#"causality="parameter" variability="continuous""#,
+                "is not allowed",
+            ),
+            (
+                r#"<Real start="1" min="0""#,
+                r#"<Real start="-1" min="0""#,
+                "outside [min, max]",
+            ),
+            (r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#, "fmiVersion"),
+            (
+                r#"canGetAndSetFMUstate="true""#,
+                r#"canGetAndSetFMUstate="false""#,
+                "canGetAndSetFMUstate",
+            ),
+            (
+                r#"<Category name="logAll"/>"#,
+                "",
+                "<LogCategories> declares",
+            ),
+            (
+                r#"modelIdentifier="TestIntegrator""#,
+                r#"modelIdentifier="Test-Integrator""#,
+                "C identifier",
+            ),
+        ];
+        for (from, to, expect) in cases {
+            assert!(GOOD.contains(from), "test edit {from:?} does not apply");
+            let bad = GOOD.replacen(from, to, 1);
+            let e = errors_of(&bad);
+            assert!(
+                e.contains(expect),
+                "editing {from:?} -> {to:?}: expected {expect:?} in {e:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn garbage_does_not_parse() {
+        assert!(parse("<notxml").is_err());
+        assert!(parse("<fmiModelDescription/>").is_err());
     }
 }

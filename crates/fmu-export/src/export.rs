@@ -96,7 +96,10 @@ unsafe fn with<M: FmuModel>(
     // created by `instantiate`; the tag check catches most freed or foreign pointers.
     let comp = unsafe { &mut *(c as *mut Component<M>) };
     if comp.tag != LIVE {
-        eprintln!("{}: the fmi2Component is not a live instance of this FMU", call.name());
+        eprintln!(
+            "{}: the fmi2Component is not a live instance of this FMU",
+            call.name()
+        );
         return Status::Error as fmi2Status;
     }
     match catch_unwind(AssertUnwindSafe(|| f(comp))) {
@@ -181,7 +184,9 @@ pub fn resource_path(uri: Option<&str>) -> Result<Option<PathBuf>, String> {
                 .get(i + 1..i + 3)
                 .and_then(|h| core::str::from_utf8(h).ok())
                 .and_then(|h| u8::from_str_radix(h, 16).ok())
-                .ok_or_else(|| format!("resourceLocation {uri:?} has a bad %-escape at byte {i}"))?;
+                .ok_or_else(|| {
+                    format!("resourceLocation {uri:?} has a bad %-escape at byte {i}")
+                })?;
             out.push(hex);
             i += 3;
         } else {
@@ -243,7 +248,11 @@ pub unsafe fn instantiate<M: FmuModel>(
             name: c_text(name.unwrap_or("")),
         };
         let refuse = |msg: String| {
-            sink.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {msg}"));
+            sink.log(
+                Status::Error,
+                "logStatusError",
+                &format!("fmi2Instantiate: {msg}"),
+            );
             core::ptr::null_mut()
         };
         let Some(name) = name else {
@@ -252,7 +261,11 @@ pub unsafe fn instantiate<M: FmuModel>(
         if fmu_type != FMI2_CO_SIMULATION {
             return refuse(format!(
                 "fmuType = {fmu_type} ({}), but {} supports only Co-Simulation (fmi2CoSimulation = 1)",
-                if fmu_type == FMI2_MODEL_EXCHANGE { "fmi2ModelExchange" } else { "unknown" },
+                if fmu_type == FMI2_MODEL_EXCHANGE {
+                    "fmi2ModelExchange"
+                } else {
+                    "unknown"
+                },
                 info.model_identifier
             ));
         }
@@ -308,10 +321,10 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
     unsafe {
         with::<M>(c, Call::FreeInstance, |comp| {
             // Freeing is allowed from Fatal too, so that the importer can reclaim the memory.
-            if comp.instance.state() != crate::state::State::Fatal {
-                if let Err(s) = comp.instance.check(Call::FreeInstance) {
-                    return s;
-                }
+            if comp.instance.state() != crate::state::State::Fatal
+                && let Err(s) = comp.instance.check(Call::FreeInstance)
+            {
+                return s;
             }
             free = true;
             Status::Ok
@@ -401,12 +414,16 @@ pub unsafe fn simple<M: FmuModel>(c: fmi2Component, call: Call) -> fmi2Status {
             Call::Reset => comp.instance.reset(),
             Call::CancelStep => match comp.instance.check(call) {
                 Err(s) => s,
-                Ok(()) => comp.instance.unsupported(call, "fmi2DoStep never returns fmi2Pending"),
+                Ok(()) => comp
+                    .instance
+                    .unsupported(call, "fmi2DoStep never returns fmi2Pending"),
             },
             Call::ModelExchange => comp
                 .instance
                 .unsupported(call, "this FMU implements Co-Simulation only"),
-            other => comp.instance.error(other, "internal error: not a simple call"),
+            other => comp
+                .instance
+                .error(other, "internal error: not a simple call"),
         })
     }
 }
@@ -452,7 +469,13 @@ macro_rules! get_set_direct {
 }
 
 get_set_direct!(get_real, set_real, fmi2Real, Call::GetReal, Call::SetReal);
-get_set_direct!(get_integer, set_integer, fmi2Integer, Call::GetInteger, Call::SetInteger);
+get_set_direct!(
+    get_integer,
+    set_integer,
+    fmi2Integer,
+    Call::GetInteger,
+    Call::SetInteger
+);
 
 /// # Safety
 /// As [`with`]; `vr` and `value` NULL or arrays of `n` elements.
@@ -520,7 +543,9 @@ pub unsafe fn get_string<M: FmuModel>(
             let vrs = arg_or_error!(comp, C, slice(vr, n), "vr");
             let out = arg_or_error!(comp, C, slice_mut(value, n), "value");
             let mut strings = Vec::with_capacity(n);
-            let status = comp.instance.get_string(vrs, |_, s| strings.push(c_text(s)));
+            let status = comp
+                .instance
+                .get_string(vrs, |_, s| strings.push(c_text(s)));
             if status == Status::Ok {
                 for (o, s) in out.iter_mut().zip(&strings) {
                     *o = s.as_ptr();
@@ -574,7 +599,9 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
     unsafe {
         with::<M>(c, C, |comp| {
             if state.is_null() {
-                return comp.instance.error(C, "FMUstate is NULL, expected a pointer to write to");
+                return comp
+                    .instance
+                    .error(C, "FMUstate is NULL, expected a pointer to write to");
             }
             let existing = (!(*state).is_null()).then(|| to_handle(*state));
             match comp.instance.get_fmu_state(existing) {
@@ -592,18 +619,27 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
 /// As [`with`].
 pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Call::SetFmuState, |comp| comp.instance.set_fmu_state(to_handle(state))) }
+    unsafe {
+        with::<M>(c, Call::SetFmuState, |comp| {
+            comp.instance.set_fmu_state(to_handle(state))
+        })
+    }
 }
 
 /// # Safety
 /// As [`with`]; `state` NULL or writable.
-pub unsafe fn free_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn free_fmu_state<M: FmuModel>(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     const C: Call = Call::FreeFmuState;
     // SAFETY: forwarded contract.
     unsafe {
         with::<M>(c, C, |comp| {
             if state.is_null() {
-                return comp.instance.error(C, "FMUstate is NULL, expected a pointer to a state");
+                return comp
+                    .instance
+                    .error(C, "FMUstate is NULL, expected a pointer to a state");
             }
             if (*state).is_null() {
                 // Freeing "no state" is a no-op, as free(NULL) is.
@@ -630,7 +666,9 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     unsafe {
         with::<M>(c, C, |comp| {
             if size.is_null() {
-                return comp.instance.error(C, "size is NULL, expected a pointer to write to");
+                return comp
+                    .instance
+                    .error(C, "size is NULL, expected a pointer to write to");
             }
             match comp.instance.serialized_size(to_handle(state)) {
                 Ok(n) => {
@@ -655,7 +693,12 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     // SAFETY: forwarded contract.
     unsafe {
         with::<M>(c, C, |comp| {
-            let out = arg_or_error!(comp, C, slice_mut(bytes as *mut u8, size), "serializedState");
+            let out = arg_or_error!(
+                comp,
+                C,
+                slice_mut(bytes as *mut u8, size),
+                "serializedState"
+            );
             comp.instance.serialize(to_handle(state), out)
         })
     }
@@ -675,7 +718,9 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
         with::<M>(c, C, |comp| {
             let input = arg_or_error!(comp, C, slice(bytes as *const u8, size), "serializedState");
             if state.is_null() {
-                return comp.instance.error(C, "FMUstate is NULL, expected a pointer to write to");
+                return comp
+                    .instance
+                    .error(C, "FMUstate is NULL, expected a pointer to write to");
             }
             match comp.instance.deserialize(input) {
                 Ok(h) => {
@@ -707,9 +752,7 @@ pub unsafe fn do_step<M: FmuModel>(
 /// As [`with`].
 pub unsafe fn unsupported<M: FmuModel>(c: fmi2Component, call: Call, what: &str) -> fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe {
-        with::<M>(c, call, |comp| comp.instance.unsupported(call, what))
-    }
+    unsafe { with::<M>(c, call, |comp| comp.instance.unsupported(call, what)) }
 }
 
 /// # Safety
@@ -838,7 +881,10 @@ mod tests {
     #[test]
     fn resource_uris() {
         let p = |s| resource_path(Some(s)).unwrap().unwrap();
-        assert_eq!(p("file:///tmp/a%20b/resources"), PathBuf::from("/tmp/a b/resources"));
+        assert_eq!(
+            p("file:///tmp/a%20b/resources"),
+            PathBuf::from("/tmp/a b/resources")
+        );
         assert_eq!(p("file:/tmp/x"), PathBuf::from("/tmp/x"));
         assert_eq!(p("file://localhost/tmp/x"), PathBuf::from("/tmp/x"));
         assert_eq!(resource_path(None).unwrap(), None);

@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Category, EventLog, Environment, FmuModel, LOG_CATEGORIES, StepOutcome};
+use crate::model::{Category, Environment, EventLog, FmuModel, LOG_CATEGORIES, StepOutcome};
 use crate::serial;
 use crate::state::{Call, State};
 use crate::vars::{Causality, VarType, Variability, VariableInfo, VariableStore};
@@ -139,7 +139,8 @@ impl<M: FmuModel> Instance<M> {
     // ----- logging -------------------------------------------------------------------------
 
     fn enabled(&self, cat: Category) -> bool {
-        self.logging_on && (self.categories[cat as usize] || self.categories[Category::All as usize])
+        self.logging_on
+            && (self.categories[cat as usize] || self.categories[Category::All as usize])
     }
 
     /// Logs an error. Errors are always logged, whatever the debug-logging settings.
@@ -241,23 +242,26 @@ impl<M: FmuModel> Instance<M> {
             return s;
         }
         if !start_time.is_finite() {
-            return self.error(C, &format!("startTime = {start_time}, expected a finite time"));
+            return self.error(
+                C,
+                &format!("startTime = {start_time}, expected a finite time"),
+            );
         }
-        if let Some(tol) = tolerance {
-            if !(tol.is_finite() && tol > 0.0) {
-                return self.error(
-                    C,
-                    &format!("tolerance = {tol}, expected a positive finite number"),
-                );
-            }
+        if let Some(tol) = tolerance
+            && !(tol.is_finite() && tol > 0.0)
+        {
+            return self.error(
+                C,
+                &format!("tolerance = {tol}, expected a positive finite number"),
+            );
         }
-        if let Some(stop) = stop_time {
-            if !(stop.is_finite() && stop >= start_time) {
-                return self.error(
-                    C,
-                    &format!("stopTime = {stop}, expected a finite time >= startTime = {start_time}"),
-                );
-            }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return self.error(
+                C,
+                &format!("stopTime = {stop}, expected a finite time >= startTime = {start_time}"),
+            );
         }
         self.env.tolerance = tolerance;
         self.env.start_time = start_time;
@@ -420,7 +424,12 @@ impl<M: FmuModel> Instance<M> {
         for (i, vr) in vrs.iter().enumerate() {
             match self.vars.get_string(*vr) {
                 Some(s) => out(i, s),
-                None => return self.lookup(C, VarType::String, *vr).err().unwrap_or(Status::Error),
+                None => {
+                    return self
+                        .lookup(C, VarType::String, *vr)
+                        .err()
+                        .unwrap_or(Status::Error);
+                }
             }
         }
         Status::Ok
@@ -459,7 +468,9 @@ impl<M: FmuModel> Instance<M> {
         if tunables_changed {
             let info = M::info();
             for vr in vrs {
-                let Some(v) = info.variable(ty, *vr) else { continue };
+                let Some(v) = info.variable(ty, *vr) else {
+                    continue;
+                };
                 if v.causality != Causality::Parameter {
                     continue;
                 }
@@ -546,15 +557,15 @@ impl<M: FmuModel> Instance<M> {
             );
         }
         let end = t + h;
-        if let Some(stop) = self.env.stop_time {
-            if end > stop + TIME_TOLERANCE * stop.abs().max(1.0) {
-                return self.error(
+        if let Some(stop) = self.env.stop_time
+            && end > stop + TIME_TOLERANCE * stop.abs().max(1.0)
+        {
+            return self.error(
                     C,
                     &format!(
                         "the step from {t:e} s by {h:e} s ends at {end:e} s, after the stop time {stop:e} s"
                     ),
                 );
-            }
         }
         let mut events = Events {
             sink: &*self.sink,
@@ -667,7 +678,12 @@ impl<M: FmuModel> Instance<M> {
             Ok(i) => i,
             Err(s) => return s,
         };
-        let s = self.slots[i].snapshot.as_ref().expect("checked").as_ref().clone();
+        let s = self.slots[i]
+            .snapshot
+            .as_ref()
+            .expect("checked")
+            .as_ref()
+            .clone();
         self.restore(s);
         Status::Ok
     }
@@ -718,7 +734,8 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn serialized_size(&mut self, handle: StateHandle) -> Result<usize, Status> {
-        self.serialized(Call::SerializedFmuStateSize, handle).map(<[u8]>::len)
+        self.serialized(Call::SerializedFmuStateSize, handle)
+            .map(<[u8]>::len)
     }
 
     pub fn serialize(&mut self, handle: StateHandle, out: &mut [u8]) -> Status {
@@ -745,13 +762,20 @@ impl<M: FmuModel> Instance<M> {
         const C: Call = Call::DeSerializeFmuState;
         self.check(C)?;
         let payload = serial::open(M::info().guid, bytes).map_err(|msg| self.error(C, &msg))?;
-        let snapshot: Snapshot<M> = postcard::from_bytes(payload).map_err(|e| {
-            self.error(C, &format!("the state payload does not decode: {e}"))
-        })?;
-        if snapshot.model.is_none() && !matches!(snapshot.state, State::Instantiated | State::InitializationMode) {
+        let snapshot: Snapshot<M> = postcard::from_bytes(payload)
+            .map_err(|e| self.error(C, &format!("the state payload does not decode: {e}")))?;
+        if snapshot.model.is_none()
+            && !matches!(
+                snapshot.state,
+                State::Instantiated | State::InitializationMode
+            )
+        {
             return Err(self.error(
                 C,
-                &format!("inconsistent FMU state: state {} without a model", snapshot.state.name()),
+                &format!(
+                    "inconsistent FMU state: state {} without a model",
+                    snapshot.state.name()
+                ),
             ));
         }
         Ok(self.store(Box::new(snapshot)))
@@ -765,10 +789,10 @@ fn range_message(v: &VariableInfo, x: f64, shown: &str) -> Result<(), String> {
             let _ = write!(m, " {u}");
         }
         let _ = write!(m, " refused: {e}");
-        if let Some(u) = v.unit {
-            if !matches!(e, crate::vars::RangeError::NotFinite) {
-                let _ = write!(m, " {u}");
-            }
+        if let Some(u) = v.unit
+            && !matches!(e, crate::vars::RangeError::NotFinite)
+        {
+            let _ = write!(m, " {u}");
         }
         m
     })

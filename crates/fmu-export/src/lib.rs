@@ -29,7 +29,7 @@ pub mod types;
 pub mod vars;
 
 pub use instance::{Instance, LogSink, StateHandle, Status};
-pub use model::{Category, EventLog, Environment, FmuModel, LOG_CATEGORIES, StepOutcome};
+pub use model::{Category, Environment, EventLog, FmuModel, LOG_CATEGORIES, StepOutcome};
 pub use state::{Call, State};
 pub use vars::{Causality, ModelInfo, VarType, Variability, VariableInfo, VariableStore};
 
@@ -44,48 +44,146 @@ use types::*;
 pub struct Api {
     pub get_types_platform: extern "C" fn() -> fmi2String,
     pub get_version: extern "C" fn() -> fmi2String,
-    pub set_debug_logging: unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> fmi2Status,
-    pub instantiate: unsafe extern "C" fn(fmi2String, fmi2Type, fmi2String, fmi2String, *const fmi2CallbackFunctions, fmi2Boolean, fmi2Boolean) -> fmi2Component,
+    pub set_debug_logging:
+        unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> fmi2Status,
+    pub instantiate: unsafe extern "C" fn(
+        fmi2String,
+        fmi2Type,
+        fmi2String,
+        fmi2String,
+        *const fmi2CallbackFunctions,
+        fmi2Boolean,
+        fmi2Boolean,
+    ) -> fmi2Component,
     pub free_instance: unsafe extern "C" fn(fmi2Component),
-    pub setup_experiment: unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status,
+    pub setup_experiment: unsafe extern "C" fn(
+        fmi2Component,
+        fmi2Boolean,
+        fmi2Real,
+        fmi2Real,
+        fmi2Boolean,
+        fmi2Real,
+    ) -> fmi2Status,
     pub enter_initialization_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
     pub exit_initialization_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
     pub terminate: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
     pub reset: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub get_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status,
-    pub get_integer: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Integer) -> fmi2Status,
-    pub get_boolean: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Boolean) -> fmi2Status,
-    pub get_string: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2String) -> fmi2Status,
-    pub set_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status,
-    pub set_integer: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status,
-    pub set_boolean: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Boolean) -> fmi2Status,
-    pub set_string: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2String) -> fmi2Status,
+    pub get_real: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *mut fmi2Real,
+    ) -> fmi2Status,
+    pub get_integer: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *mut fmi2Integer,
+    ) -> fmi2Status,
+    pub get_boolean: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *mut fmi2Boolean,
+    ) -> fmi2Status,
+    pub get_string: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *mut fmi2String,
+    ) -> fmi2Status,
+    pub set_real: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Real,
+    ) -> fmi2Status,
+    pub set_integer: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Integer,
+    ) -> fmi2Status,
+    pub set_boolean: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Boolean,
+    ) -> fmi2Status,
+    pub set_string: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2String,
+    ) -> fmi2Status,
     pub get_fmu_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
     pub set_fmu_state: unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status,
     pub free_fmu_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
-    pub serialized_fmu_state_size: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status,
-    pub serialize_fmu_state: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status,
-    pub de_serialize_fmu_state: unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> fmi2Status,
-    pub get_directional_derivative: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2ValueReference, usize, *const fmi2Real, *mut fmi2Real) -> fmi2Status,
-    pub set_real_input_derivatives: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *const fmi2Real) -> fmi2Status,
-    pub get_real_output_derivatives: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *mut fmi2Real) -> fmi2Status,
+    pub serialized_fmu_state_size:
+        unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status,
+    pub serialize_fmu_state:
+        unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status,
+    pub de_serialize_fmu_state: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2Byte,
+        usize,
+        *mut fmi2FMUstate,
+    ) -> fmi2Status,
+    pub get_directional_derivative: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Real,
+        *mut fmi2Real,
+    ) -> fmi2Status,
+    pub set_real_input_derivatives: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Integer,
+        *const fmi2Real,
+    ) -> fmi2Status,
+    pub get_real_output_derivatives: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Integer,
+        *mut fmi2Real,
+    ) -> fmi2Status,
     pub do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
     pub cancel_step: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub get_status: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Status) -> fmi2Status,
-    pub get_real_status: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status,
-    pub get_integer_status: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status,
-    pub get_boolean_status: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status,
-    pub get_string_status: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status,
+    pub get_status:
+        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Status) -> fmi2Status,
+    pub get_real_status:
+        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status,
+    pub get_integer_status:
+        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status,
+    pub get_boolean_status:
+        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status,
+    pub get_string_status:
+        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status,
     pub enter_event_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub new_discrete_states: unsafe extern "C" fn(fmi2Component, *mut core::ffi::c_void) -> fmi2Status,
+    pub new_discrete_states:
+        unsafe extern "C" fn(fmi2Component, *mut core::ffi::c_void) -> fmi2Status,
     pub enter_continuous_time_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    pub completed_integrator_step: unsafe extern "C" fn(fmi2Component, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean) -> fmi2Status,
+    pub completed_integrator_step: unsafe extern "C" fn(
+        fmi2Component,
+        fmi2Boolean,
+        *mut fmi2Boolean,
+        *mut fmi2Boolean,
+    ) -> fmi2Status,
     pub set_time: unsafe extern "C" fn(fmi2Component, fmi2Real) -> fmi2Status,
-    pub set_continuous_states: unsafe extern "C" fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status,
+    pub set_continuous_states:
+        unsafe extern "C" fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status,
     pub get_derivatives: unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
-    pub get_event_indicators: unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
-    pub get_continuous_states: unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
-    pub get_nominals_of_continuous_states: unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
+    pub get_event_indicators:
+        unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
+    pub get_continuous_states:
+        unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
+    pub get_nominals_of_continuous_states:
+        unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
 }
 
 /// Exports the FMI 2.0 C API for the model type `$model` from the calling crate, in a module
@@ -112,17 +210,34 @@ macro_rules! export_fmu {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: fmi2Component,
+                on: fmi2Boolean,
+                n: usize,
+                categories: *const fmi2String,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::set_debug_logging::<M>(c, on, n, categories) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2Instantiate(name: fmi2String, kind: fmi2Type, guid: fmi2String, resources: fmi2String, functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging_on: fmi2Boolean) -> fmi2Component {
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: fmi2String,
+                kind: fmi2Type,
+                guid: fmi2String,
+                resources: fmi2String,
+                functions: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                logging_on: fmi2Boolean,
+            ) -> fmi2Component {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
-                unsafe { $crate::export::instantiate::<M>(name, kind, guid, resources, functions, visible, logging_on) }
+                unsafe {
+                    $crate::export::instantiate::<M>(
+                        name, kind, guid, resources, functions, visible, logging_on,
+                    )
+                }
             }
 
             #[unsafe(no_mangle)]
@@ -133,10 +248,26 @@ macro_rules! export_fmu {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: fmi2Component, tol_defined: fmi2Boolean, tol: fmi2Real, start: fmi2Real, stop_defined: fmi2Boolean, stop: fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: fmi2Component,
+                tol_defined: fmi2Boolean,
+                tol: fmi2Real,
+                start: fmi2Real,
+                stop_defined: fmi2Boolean,
+                stop: fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
-                unsafe { $crate::export::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
+                unsafe {
+                    $crate::export::setup_experiment::<M>(
+                        c,
+                        tol_defined,
+                        tol,
+                        start,
+                        stop_defined,
+                        stop,
+                    )
+                }
             }
 
             #[unsafe(no_mangle)]
@@ -168,126 +299,232 @@ macro_rules! export_fmu {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                value: *mut fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::get_real::<M>(c, vr, n, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                value: *mut fmi2Integer,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::get_integer::<M>(c, vr, n, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                value: *mut fmi2Boolean,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::get_boolean::<M>(c, vr, n, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                value: *mut fmi2String,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::get_string::<M>(c, vr, n, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                value: *const fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::set_real::<M>(c, vr, n, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                value: *const fmi2Integer,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::set_integer::<M>(c, vr, n, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                value: *const fmi2Boolean,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::set_boolean::<M>(c, vr, n, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                value: *const fmi2String,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::set_string::<M>(c, vr, n, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                state: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::get_fmu_state::<M>(c, state) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                state: fmi2FMUstate,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::set_fmu_state::<M>(c, state) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                state: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::free_fmu_state::<M>(c, state) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: fmi2Component,
+                state: fmi2FMUstate,
+                size: *mut usize,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::serialized_fmu_state_size::<M>(c, state, size) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component,
+                state: fmi2FMUstate,
+                bytes: *mut fmi2Byte,
+                size: usize,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::serialize_fmu_state::<M>(c, state, bytes, size) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: fmi2Component,
+                bytes: *const fmi2Byte,
+                size: usize,
+                state: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::deserialize_fmu_state::<M>(c, bytes, size, state) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: fmi2Component, _unknowns: *const fmi2ValueReference, _nu: usize, _knowns: *const fmi2ValueReference, _nk: usize, _dv_known: *const fmi2Real, _dv_unknown: *mut fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: fmi2Component,
+                _unknowns: *const fmi2ValueReference,
+                _nu: usize,
+                _knowns: *const fmi2ValueReference,
+                _nk: usize,
+                _dv_known: *const fmi2Real,
+                _dv_unknown: *mut fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
-                unsafe { $crate::export::unsupported::<M>(c, $crate::Call::GetDirectionalDerivative, "providesDirectionalDerivative is false") }
+                unsafe {
+                    $crate::export::unsupported::<M>(
+                        c,
+                        $crate::Call::GetDirectionalDerivative,
+                        "providesDirectionalDerivative is false",
+                    )
+                }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *const fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _nvr: usize,
+                _order: *const fmi2Integer,
+                _value: *const fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
-                unsafe { $crate::export::unsupported::<M>(c, $crate::Call::SetRealInputDerivatives, "canInterpolateInputs is false") }
+                unsafe {
+                    $crate::export::unsupported::<M>(
+                        c,
+                        $crate::Call::SetRealInputDerivatives,
+                        "canInterpolateInputs is false",
+                    )
+                }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *mut fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _nvr: usize,
+                _order: *const fmi2Integer,
+                _value: *mut fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
-                unsafe { $crate::export::unsupported::<M>(c, $crate::Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0") }
+                unsafe {
+                    $crate::export::unsupported::<M>(
+                        c,
+                        $crate::Call::GetRealOutputDerivatives,
+                        "maxOutputDerivativeOrder is 0",
+                    )
+                }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, t: fmi2Real, h: fmi2Real, no_set_prior: fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                no_set_prior: fmi2Boolean,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::do_step::<M>(c, t, h, no_set_prior) }
@@ -301,38 +538,72 @@ macro_rules! export_fmu {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                value: *mut fmi2Status,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::get_status::<M>(c, kind, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                value: *mut fmi2Real,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::get_real_status::<M>(c, kind, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                value: *mut fmi2Integer,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
-                unsafe { $crate::export::get_other_status::<M>(c, $crate::Call::GetIntegerStatus, kind, value.cast()) }
+                unsafe {
+                    $crate::export::get_other_status::<M>(
+                        c,
+                        $crate::Call::GetIntegerStatus,
+                        kind,
+                        value.cast(),
+                    )
+                }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                value: *mut fmi2Boolean,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::get_boolean_status::<M>(c, kind, value) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component,
+                kind: fmi2StatusKind,
+                value: *mut fmi2String,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
-                unsafe { $crate::export::get_other_status::<M>(c, $crate::Call::GetStringStatus, kind, value.cast()) }
+                unsafe {
+                    $crate::export::get_other_status::<M>(
+                        c,
+                        $crate::Call::GetStringStatus,
+                        kind,
+                        value.cast(),
+                    )
+                }
             }
 
             #[unsafe(no_mangle)]
@@ -343,7 +614,10 @@ macro_rules! export_fmu {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, _event_info: *mut ::core::ffi::c_void) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: fmi2Component,
+                _event_info: *mut ::core::ffi::c_void,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::simple::<M>(c, $crate::Call::ModelExchange) }
@@ -357,7 +631,12 @@ macro_rules! export_fmu {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(c: fmi2Component, _no_set_prior: fmi2Boolean, _enter_event_mode: *mut fmi2Boolean, _terminate: *mut fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: fmi2Component,
+                _no_set_prior: fmi2Boolean,
+                _enter_event_mode: *mut fmi2Boolean,
+                _terminate: *mut fmi2Boolean,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::simple::<M>(c, $crate::Call::ModelExchange) }
@@ -371,35 +650,55 @@ macro_rules! export_fmu {
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, _x: *const fmi2Real, _nx: usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: fmi2Component,
+                _x: *const fmi2Real,
+                _nx: usize,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::simple::<M>(c, $crate::Call::ModelExchange) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, _dx: *mut fmi2Real, _nx: usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: fmi2Component,
+                _dx: *mut fmi2Real,
+                _nx: usize,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::simple::<M>(c, $crate::Call::ModelExchange) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, _z: *mut fmi2Real, _nz: usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: fmi2Component,
+                _z: *mut fmi2Real,
+                _nz: usize,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::simple::<M>(c, $crate::Call::ModelExchange) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _nx: usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: fmi2Component,
+                _x: *mut fmi2Real,
+                _nx: usize,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::simple::<M>(c, $crate::Call::ModelExchange) }
             }
 
             #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _nx: usize) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: fmi2Component,
+                _x: *mut fmi2Real,
+                _nx: usize,
+            ) -> fmi2Status {
                 // SAFETY: the importer keeps the FMI 2.0 calling contract, which is the
                 // contract of the generic function called here.
                 unsafe { $crate::export::simple::<M>(c, $crate::Call::ModelExchange) }

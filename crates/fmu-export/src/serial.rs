@@ -109,7 +109,10 @@ mod tests {
         let b = seal("{abc}", b"hello");
         assert!(open("{xyz}", &b).unwrap_err().contains("another FMU"));
         for n in 0..b.len() {
-            assert!(open("{abc}", &b[..n]).is_err(), "prefix of {n} bytes accepted");
+            assert!(
+                open("{abc}", &b[..n]).is_err(),
+                "prefix of {n} bytes accepted"
+            );
         }
         let mut flipped = b.clone();
         let last_payload = b.len() - 9;
@@ -117,7 +120,11 @@ mod tests {
         assert!(open("{abc}", &flipped).unwrap_err().contains("corrupted"));
         let mut longer = b.clone();
         longer.push(0);
-        assert!(open("{abc}", &longer).unwrap_err().contains("unexpected bytes"));
+        assert!(
+            open("{abc}", &longer)
+                .unwrap_err()
+                .contains("unexpected bytes")
+        );
         assert!(open("{abc}", b"garbage garbage garbage").is_err());
         let mut v2 = b;
         v2[8] = 2;

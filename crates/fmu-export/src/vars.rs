@@ -98,15 +98,15 @@ impl VariableInfo {
         if value.is_nan() || value.is_infinite() {
             return Err(RangeError::NotFinite);
         }
-        if let Some(min) = self.min {
-            if value < min {
-                return Err(RangeError::BelowMin(min));
-            }
+        if let Some(min) = self.min
+            && value < min
+        {
+            return Err(RangeError::BelowMin(min));
         }
-        if let Some(max) = self.max {
-            if value > max {
-                return Err(RangeError::AboveMax(max));
-            }
+        if let Some(max) = self.max
+            && value > max
+        {
+            return Err(RangeError::AboveMax(max));
         }
         Ok(())
     }

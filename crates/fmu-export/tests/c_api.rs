@@ -1,0 +1,505 @@
+//! The export layer through its C API, with a tiny model: y = ∫ gain·u dt.
+
+use fmu_export::harness::{Fmu, FmuState, InstantiateArgs, free_null, null_component_calls};
+use fmu_export::{Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
+use serde::{Deserialize, Serialize};
+
+#[allow(dead_code)]
+mod generated {
+    include!(concat!(env!("OUT_DIR"), "/test_model.rs"));
+}
+use generated::{GUID, MODEL_INFO, Variables, vr};
+
+#[derive(Clone, Serialize, Deserialize)]
+struct Integrator {
+    y: f64,
+    steps: i32,
+}
+
+impl FmuModel for Integrator {
+    type Vars = Variables;
+    fn info() -> &'static ModelInfo {
+        &MODEL_INFO
+    }
+    fn initialize(vars: &mut Variables, _env: &Environment) -> Result<Self, String> {
+        if vars.limit <= 0.0 {
+            return Err(format!("limit = {}, expected > 0 m", vars.limit));
+        }
+        vars.y = 0.0;
+        vars.steps = 0;
+        vars.positive = false;
+        Ok(Integrator { y: 0.0, steps: 0 })
+    }
+    fn do_step(
+        &mut self,
+        vars: &mut Variables,
+        time: f64,
+        step: f64,
+        log: &mut dyn EventLog,
+    ) -> Result<StepOutcome, String> {
+        if vars.panic_at >= 0.0 && time >= vars.panic_at {
+            panic!("test panic at t = {time}");
+        }
+        if vars.fail_at >= 0.0 && time >= vars.fail_at {
+            return Err(format!("test failure at t = {time}"));
+        }
+        let was_positive = self.y > 0.0;
+        self.y += vars.gain * vars.u * step;
+        self.steps += 1;
+        if log.enabled() && was_positive != (self.y > 0.0) {
+            log.event(format_args!("y changed sign at t = {}", time + step));
+        }
+        vars.y = self.y;
+        vars.steps = self.steps;
+        vars.positive = self.y > 0.0;
+        if self.y.abs() > vars.limit {
+            return Ok(StepOutcome::Terminate(format!(
+                "|y| = {} exceeds the limit",
+                self.y
+            )));
+        }
+        Ok(StepOutcome::Completed)
+    }
+}
+
+fmu_export::export_fmu!(Integrator);
+
+const OK: i32 = 0;
+const DISCARD: i32 = 2;
+const ERROR: i32 = 3;
+const FATAL: i32 = 4;
+
+fn new() -> Fmu {
+    Fmu::instantiate(fmi2::API, "it", GUID).expect("instantiates")
+}
+
+fn running(u: f64) -> Fmu {
+    let f = new();
+    assert_eq!(f.initialize(0.0, Some(10.0), &[(vr::U, u)]), OK);
+    f
+}
+
+#[test]
+fn version_and_platform() {
+    let f = new();
+    assert_eq!(f.version(), "2.0");
+    assert_eq!(f.types_platform(), "default");
+}
+
+#[test]
+fn lifecycle_integrates() {
+    let f = running(2.0);
+    for k in 0..10 {
+        assert_eq!(f.do_step(k as f64 * 0.1, 0.1), OK);
+    }
+    let y = f.get_real(&[vr::Y]).unwrap()[0];
+    assert!((y - 2.0).abs() < 1e-12, "y = {y}");
+    assert_eq!(f.get_integer(&[vr::STEPS]).unwrap(), vec![10]);
+    assert_eq!(f.get_boolean(&[vr::POSITIVE]).unwrap(), vec![true]);
+    assert!((f.last_successful_time().unwrap() - 1.0).abs() < 1e-12);
+    assert_eq!(f.terminated(), Ok(false));
+    assert_eq!(f.terminate(), OK);
+    assert!(f.free().is_empty(), "a clean run logs nothing");
+}
+
+#[test]
+fn calls_in_wrong_states_are_refused_and_change_nothing() {
+    let f = new();
+    // Instantiated: no stepping, no reading, no exit.
+    assert_eq!(f.do_step(0.0, 0.1), ERROR);
+    let m = f.last_message().unwrap();
+    assert!(
+        m.contains("fmi2DoStep") && m.contains("Instantiated") && m.contains("StepComplete"),
+        "{m}"
+    );
+    assert_eq!(f.get_real(&[vr::Y]), Err(ERROR));
+    assert_eq!(f.exit_initialization_mode(), ERROR);
+    assert_eq!(f.terminate(), ERROR);
+    // Still Instantiated: the normal sequence works.
+    assert_eq!(f.initialize(0.0, None, &[]), OK);
+    assert_eq!(f.enter_initialization_mode(), ERROR);
+    assert_eq!(f.setup_experiment(None, 0.0, None), ERROR);
+    assert_eq!(f.do_step(0.0, 0.1), OK);
+    assert_eq!(f.terminate(), OK);
+    assert_eq!(f.do_step(0.1, 0.1), ERROR);
+    assert_eq!(f.set_real(&[vr::U], &[1.0]), ERROR);
+    assert!(
+        f.get_real(&[vr::Y]).is_ok(),
+        "outputs readable after Terminate"
+    );
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.get_real(&[vr::Y]), Err(ERROR));
+}
+
+#[test]
+fn instantiate_refusals_say_why() {
+    let api = fmi2::API;
+    let e = Fmu::instantiate(api, "x", "{wrong}").err().unwrap();
+    assert!(
+        e[0].message.contains("GUID") && e[0].message.contains("{wrong}"),
+        "{e:?}"
+    );
+    assert_eq!(e[0].status, ERROR);
+    assert_eq!(e[0].format, "%s");
+
+    let mut a = InstantiateArgs::new("x", GUID);
+    a.fmu_type = 0;
+    let e = Fmu::instantiate_with(api, a).err().unwrap();
+    assert!(e[0].message.contains("Co-Simulation"), "{e:?}");
+
+    let mut a = InstantiateArgs::new("x", GUID);
+    a.resource_location = Some("http://example.invalid/r");
+    let e = Fmu::instantiate_with(api, a).err().unwrap();
+    assert!(e[0].message.contains("resourceLocation"), "{e:?}");
+
+    let mut a = InstantiateArgs::new("x", GUID);
+    a.name = None;
+    assert!(Fmu::instantiate_with(api, a).is_err());
+
+    let mut a = InstantiateArgs::new("x", GUID);
+    a.guid = None;
+    assert!(Fmu::instantiate_with(api, a).is_err());
+
+    let mut a = InstantiateArgs::new("x", GUID);
+    a.null_logger = true;
+    assert!(Fmu::instantiate_with(api, a).is_err());
+
+    let mut a = InstantiateArgs::new("x", GUID);
+    a.null_functions = true;
+    assert!(Fmu::instantiate_with(api, a).is_err());
+
+    // NULL resource location and the short file: form are accepted.
+    for loc in [None, Some("file:/tmp/r"), Some("file:///tmp/with%20space")] {
+        let mut a = InstantiateArgs::new("x", GUID);
+        a.resource_location = loc;
+        assert!(Fmu::instantiate_with(api, a).is_ok(), "{loc:?}");
+    }
+}
+
+#[test]
+fn variable_access_is_checked() {
+    let f = new();
+    assert_eq!(f.set_real(&[99], &[1.0]), ERROR);
+    assert!(
+        f.last_message()
+            .unwrap()
+            .contains("unknown value reference 99")
+    );
+    assert_eq!(f.set_real(&[vr::STEPS], &[1.0]), ERROR);
+    assert!(
+        f.last_message()
+            .unwrap()
+            .contains("Integer variable `steps`")
+    );
+    assert_eq!(f.set_real(&[vr::Y], &[1.0]), ERROR);
+    assert!(f.last_message().unwrap().contains("cannot be set"));
+    // Range and finiteness from the XML's min/max.
+    assert_eq!(f.set_real(&[vr::GAIN], &[-1.0]), ERROR);
+    let m = f.last_message().unwrap();
+    assert!(m.contains("`gain`") && m.contains("at least"), "{m}");
+    assert_eq!(f.set_real(&[vr::U], &[f64::NAN]), ERROR);
+    assert!(f.last_message().unwrap().contains("finite"));
+    assert_eq!(f.set_integer(&[vr::MODE], &[7]), ERROR);
+    // A refused multi-value call changes nothing.
+    assert_eq!(f.set_real(&[vr::U, vr::GAIN], &[5.0, 1e6]), ERROR);
+    assert_eq!(f.initialize(0.0, None, &[]), OK);
+    assert_eq!(f.get_real(&[vr::U, vr::GAIN]).unwrap(), vec![0.0, 1.0]);
+    // Step mode: inputs and tunable parameters only.
+    assert_eq!(f.set_real(&[vr::U, vr::GAIN], &[1.0, 3.0]), OK);
+    assert_eq!(f.set_real(&[vr::LIMIT], &[5.0]), ERROR);
+    assert!(
+        f.last_message()
+            .unwrap()
+            .contains("before initialisation ends")
+    );
+    assert_eq!(f.set_string(&[vr::LABEL], &["late"]), ERROR);
+    assert_eq!(f.get_string(&[vr::LABEL]).unwrap(), vec!["test".to_owned()]);
+    assert_eq!(f.get_real_null_out(&[vr::Y]), ERROR);
+    assert!(f.last_message().unwrap().contains("NULL"));
+}
+
+#[test]
+fn strings_round_trip_before_initialisation() {
+    let f = new();
+    assert_eq!(f.set_string(&[vr::LABEL], &["rig 7"]), OK);
+    assert_eq!(f.initialize(0.0, None, &[]), OK);
+    assert_eq!(
+        f.get_string(&[vr::LABEL]).unwrap(),
+        vec!["rig 7".to_owned()]
+    );
+}
+
+#[test]
+fn do_step_arguments_are_checked() {
+    let f = running(1.0);
+    assert_eq!(f.do_step(0.5, 0.1), ERROR);
+    let m = f.last_message().unwrap();
+    assert!(
+        m.contains("expected currentCommunicationPoint") && m.contains("but was"),
+        "{m}"
+    );
+    assert_eq!(f.do_step(0.0, 0.0), ERROR);
+    assert_eq!(f.do_step(0.0, -1.0), ERROR);
+    assert_eq!(f.do_step(0.0, f64::NAN), ERROR);
+    assert_eq!(f.do_step(f64::NAN, 0.1), ERROR);
+    assert_eq!(f.do_step(0.0, 11.0), ERROR);
+    assert!(f.last_message().unwrap().contains("stop time"));
+    // Nothing of that moved the clock; variable steps are fine.
+    assert_eq!(f.do_step(0.0, 0.25), OK);
+    assert_eq!(f.do_step(0.25, 0.001), OK);
+    assert_eq!(
+        f.do_step(0.251 + 1e-13, 0.5),
+        OK,
+        "round-off in t is tolerated"
+    );
+    assert_eq!(
+        f.do_step(0.751, 9.249),
+        OK,
+        "a step ending at the stop time is allowed"
+    );
+}
+
+#[test]
+fn fmu_state_round_trip_is_bit_identical() {
+    let f = running(1.5);
+    for k in 0..5 {
+        assert_eq!(f.do_step(k as f64 * 0.1, 0.1), OK);
+    }
+    let s = f.get_fmu_state(None).unwrap();
+    let bytes = f.serialize_fmu_state(s).unwrap();
+    let run = |f: &Fmu| {
+        let mut ys = Vec::new();
+        for k in 5..10 {
+            assert_eq!(f.set_real(&[vr::U], &[k as f64 * 0.3]), OK);
+            assert_eq!(f.do_step(k as f64 * 0.1, 0.1), OK);
+            ys.push(f.get_real(&[vr::Y]).unwrap()[0].to_bits());
+        }
+        ys
+    };
+    let first = run(&f);
+    assert_eq!(f.set_fmu_state(s), OK);
+    assert_eq!(run(&f), first, "restored state steps identically");
+    // The serialized state, in another instance.
+    let g = new();
+    let d = g.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(g.set_fmu_state(d), OK);
+    assert_eq!(run(&g), first, "deserialized state steps identically");
+    // Updating a state in place.
+    let s2 = f.get_fmu_state(Some(s)).unwrap();
+    assert_eq!(s2, s);
+    assert_eq!(f.free_fmu_state(s), OK);
+    assert_eq!(f.free_fmu_state(s), ERROR, "double free is refused");
+    assert_eq!(f.set_fmu_state(s), ERROR, "freed state is refused");
+    assert_eq!(f.set_fmu_state(FmuState::bogus(0xdead_beef)), ERROR);
+    assert!(
+        f.last_message()
+            .unwrap()
+            .contains("not created by this instance")
+    );
+}
+
+#[test]
+fn bad_serialized_states_are_rejected() {
+    let f = running(1.0);
+    let s = f.get_fmu_state(None).unwrap();
+    let bytes = f.serialize_fmu_state(s).unwrap();
+    for n in [0, 1, 8, 20, bytes.len() / 2, bytes.len() - 1] {
+        assert_eq!(
+            f.deserialize_fmu_state(&bytes[..n]),
+            Err(ERROR),
+            "prefix {n}"
+        );
+    }
+    let mut corrupted = bytes.clone();
+    let mid = bytes.len() - 12;
+    corrupted[mid] ^= 0x55;
+    assert_eq!(f.deserialize_fmu_state(&corrupted), Err(ERROR));
+    assert!(f.last_message().unwrap().contains("corrupted"));
+    assert_eq!(
+        f.deserialize_fmu_state(b"not a state at all, just some bytes"),
+        Err(ERROR)
+    );
+    let mut foreign = bytes.clone();
+    // Same length GUID, other text: another FMU's state.
+    let g = foreign.iter().position(|b| *b == b'{').unwrap();
+    foreign[g + 1] = b'f';
+    assert_eq!(f.deserialize_fmu_state(&foreign), Err(ERROR));
+    assert!(f.last_message().unwrap().contains("another FMU"));
+    assert_eq!(
+        f.serialize_fmu_state_sized(s, 3),
+        ERROR,
+        "wrong buffer size"
+    );
+    // Still usable.
+    assert_eq!(f.do_step(0.0, 0.1), OK);
+}
+
+#[test]
+fn reset_returns_to_start_values() {
+    let f = running(1.0);
+    assert_eq!(f.set_real(&[vr::GAIN], &[7.0]), OK);
+    assert_eq!(f.do_step(0.0, 1.0), OK);
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.initialize(0.0, None, &[]), OK);
+    assert_eq!(
+        f.get_real(&[vr::U, vr::GAIN, vr::Y]).unwrap(),
+        vec![0.0, 1.0, 0.0]
+    );
+    assert_eq!(f.get_integer(&[vr::STEPS]).unwrap(), vec![0]);
+}
+
+#[test]
+fn a_panic_becomes_fatal_with_its_message() {
+    let f = new();
+    assert_eq!(f.initialize(0.0, None, &[(vr::PANIC_AT, 0.2)]), OK);
+    assert_eq!(f.do_step(0.0, 0.1), OK);
+    assert_eq!(f.do_step(0.1, 0.1), OK);
+    assert_eq!(f.do_step(0.2, 0.1), FATAL);
+    let log = f.log();
+    let last = log.last().unwrap();
+    assert_eq!(last.status, FATAL);
+    assert!(
+        last.message.contains("panic") && last.message.contains("test panic"),
+        "{last:?}"
+    );
+    assert_eq!(
+        f.do_step(0.2, 0.1),
+        ERROR,
+        "nothing but freeing after Fatal"
+    );
+    assert_eq!(f.reset(), ERROR);
+    drop(f); // fmi2FreeInstance after Fatal releases the memory
+}
+
+#[test]
+fn a_model_error_moves_to_error_and_reset_recovers() {
+    let f = new();
+    assert_eq!(f.initialize(0.0, None, &[(vr::FAIL_AT, 0.1)]), OK);
+    assert_eq!(f.do_step(0.0, 0.1), OK);
+    assert_eq!(f.do_step(0.1, 0.1), ERROR);
+    assert!(f.last_message().unwrap().contains("test failure"));
+    assert_eq!(f.do_step(0.2, 0.1), ERROR);
+    assert!(f.last_message().unwrap().contains("state Error"));
+    assert!(f.get_real(&[vr::Y]).is_ok(), "outputs readable in Error");
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.initialize(0.0, None, &[]), OK);
+    assert_eq!(f.do_step(0.0, 0.1), OK);
+}
+
+#[test]
+fn initialisation_failure_is_an_error() {
+    let f = new();
+    assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+    assert_eq!(f.enter_initialization_mode(), OK);
+    assert_eq!(f.set_real(&[vr::LIMIT], &[-1.0]), OK);
+    assert_eq!(f.exit_initialization_mode(), ERROR);
+    assert!(f.last_message().unwrap().contains("limit = -1"));
+    assert_eq!(f.reset(), OK);
+}
+
+#[test]
+fn terminate_outcome_is_discard_with_terminated() {
+    let f = new();
+    assert_eq!(
+        f.initialize(0.0, None, &[(vr::LIMIT, 0.25), (vr::U, 1.0)]),
+        OK
+    );
+    assert_eq!(f.do_step(0.0, 0.2), OK);
+    assert_eq!(f.do_step(0.2, 0.2), DISCARD);
+    assert_eq!(f.terminated(), Ok(true));
+    assert!((f.last_successful_time().unwrap() - 0.2).abs() < 1e-15);
+    assert_eq!(f.do_step(0.2, 0.2), ERROR, "StepFailed: no more steps");
+    assert_eq!(f.terminate(), OK);
+}
+
+#[test]
+fn setup_experiment_checks_its_arguments() {
+    let f = new();
+    assert_eq!(f.setup_experiment(Some(-1.0), 0.0, None), ERROR);
+    assert_eq!(f.setup_experiment(None, f64::INFINITY, None), ERROR);
+    assert_eq!(f.setup_experiment(None, 2.0, Some(1.0)), ERROR);
+    assert_eq!(f.setup_experiment(Some(1e-6), 1.0, Some(2.0)), OK);
+    assert_eq!(f.enter_initialization_mode(), OK);
+    assert_eq!(f.exit_initialization_mode(), OK);
+    assert_eq!(f.do_step(0.0, 0.1), ERROR, "time starts at startTime");
+    assert_eq!(f.do_step(1.0, 0.1), OK);
+}
+
+#[test]
+fn logging_categories_and_format() {
+    let f = new();
+    assert_eq!(f.set_debug_logging(true, &["logNonsense"]), ERROR);
+    assert!(f.last_message().unwrap().contains("logNonsense"));
+    assert_eq!(f.initialize(0.0, None, &[(vr::U, 1.0)]), OK);
+    f.take_log();
+    assert_eq!(f.do_step(0.0, 0.1), OK);
+    assert!(f.take_log().is_empty(), "events are off by default");
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.set_debug_logging(true, &["logEvents"]), OK);
+    assert_eq!(f.initialize(0.0, None, &[(vr::U, 1.0)]), OK);
+    assert_eq!(f.do_step(0.0, 0.1), OK);
+    let log = f.take_log();
+    assert_eq!(log.len(), 1, "{log:?}");
+    assert_eq!(log[0].category, "logEvents");
+    assert!(log[0].message.contains("sign"));
+    assert_eq!(log[0].instance, "it");
+    assert_eq!(f.set_debug_logging(false, &[]), OK);
+    // Errors are logged even with logging off, always through "%s" so '%' is safe.
+    assert_eq!(f.set_real(&[12345], &[1.0]), ERROR);
+    let log = f.take_log();
+    assert_eq!(log.len(), 1);
+    assert!(log.iter().all(|r| r.format == "%s"));
+}
+
+#[test]
+fn unsupported_functions_are_refused() {
+    let f = running(0.0);
+    for (name, status) in f.unsupported_calls() {
+        assert_eq!(status, ERROR, "{name}");
+    }
+    assert_eq!(f.cancel_step(), ERROR);
+    assert_eq!(f.do_step_status(), ERROR);
+    assert!(
+        f.log()
+            .iter()
+            .all(|r| r.status == ERROR && r.message.contains("not"))
+    );
+}
+
+#[test]
+fn null_components_are_refused() {
+    for (name, status) in null_component_calls(&fmi2::API) {
+        assert_eq!(status, ERROR, "{name}");
+    }
+    free_null(&fmi2::API);
+}
+
+#[test]
+fn instances_are_independent_across_threads() {
+    let trace = |u: f64| {
+        let f = running(u);
+        let mut ys = Vec::new();
+        for k in 0..200 {
+            assert_eq!(f.do_step(k as f64 * 0.01, 0.01), OK);
+            ys.push(f.get_real(&[vr::Y]).unwrap()[0].to_bits());
+        }
+        ys
+    };
+    let serial: Vec<_> = (0..8).map(|i| trace(i as f64)).collect();
+    let threads: Vec<_> = (0..8)
+        .map(|i| std::thread::spawn(move || trace(i as f64)))
+        .collect();
+    let parallel: Vec<_> = threads.into_iter().map(|t| t.join().unwrap()).collect();
+    assert_eq!(serial, parallel);
+    // Two live instances in one thread, interleaved.
+    let a = running(1.0);
+    let b = running(-1.0);
+    for k in 0..10 {
+        assert_eq!(a.do_step(k as f64 * 0.1, 0.1), OK);
+        assert_eq!(b.do_step(k as f64 * 0.1, 0.1), OK);
+    }
+    assert_eq!(
+        a.get_real(&[vr::Y]).unwrap()[0],
+        -b.get_real(&[vr::Y]).unwrap()[0]
+    );
+}

@@ -1,2 +1,46 @@
-//! Rotor–touchdown-bearing model (work in progress).
+//! RotorTdb plant: a horizontal rigid rotor dropping onto its touchdown bearings (TDB).
+//!
+//! The model is the rotor–TDB thermo-dynamic model of the orbit-identification paper
+//! (`REFERENCE.md` §2): the exact coupled 3-DOF Lagrange equations of the unbalanced rotor,
+//! Hertz contact with Hunt–Crossley hysteretic damping (calibrated to the restitution) against the inner race, which
+//! sits on a support (stiffness and damping in series with the contact), regularised
+//! Coulomb/Stribeck friction on the true slip velocity, the inner race as its own rotational
+//! degree of freedom (inertia, viscous and load-dependent drag, seizing), a lumped thermal
+//! model (race and rotor sleeve nodes) whose growth shrinks the clearance, AMB force input
+//! and optional Gaussian sensor noise. See [`model`] for the equations, [`plant`] for the
+//! integrator treatment of contact, [`truth`] for the orbit-truth rule.
+//!
+//! # Stiffness and efficiency choices
+//!
+//! The integrator is explicit (Dormand–Prince 5(4)), so the fastest linearised time scale
+//! sets the largest stable step. Two of them are chosen on purpose:
+//!
+//! - the friction regularisation `tanh(v_slip/v₀)` acts like a viscous coupling of slope
+//!   `μ F_n / v₀` between journal and race; against the race's effective mass
+//!   `J_i/R_i² ≈ 0.03 kg` the time constant is `J_i v₀ /(R_i² μ F_n)`. With
+//!   `v₀ = 0.05 m/s` (0.16 % of the journal surface speed, so sliding friction is fully
+//!   developed for every slip that matters) it is ≈ 0.15 ms at the rotor weight, instead of
+//!   ≈ 3 µs with `v₀ = 1e-3 m/s`, which would only shave the already negligible rolling slip;
+//! - the contact is Hertzian (`K = 2e10 N/m^1.5`, ≈ 5e7 N/m tangent stiffness at the rotor
+//!   weight) in series with a `1e8 N/m` support, which together give ≈ 3.4e7 N/m and a
+//!   ≈ 290 Hz rotor-on-TDB frequency (well clear of the 200 Hz spin, so the unbalance does
+//!   not drive a contact resonance), rather than a 1e9 N/m penalty; the Hunt–Crossley
+//!   damping uses an impact velocity of at least 0.05 m/s so that a heavily loaded
+//!   permanent contact is not over-damped (that would be a stiff mode on the TDB mass).
+//!
+//! Both are in the ranges the reference gives and keep a 1 s drop of the reference machine
+//! at a few thousand steps per simulated second.
 #![forbid(unsafe_code)]
+
+mod integrator;
+pub mod model;
+pub mod params;
+pub mod plant;
+mod rng;
+pub mod scenarios;
+pub mod truth;
+
+pub use orbit_class::OrbitClass;
+pub use params::{ParamError, PlantParams};
+pub use plant::{Outputs, Plant, PlantError, StepStats};
+pub use truth::WindowStats;

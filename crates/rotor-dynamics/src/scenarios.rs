@@ -1,0 +1,1 @@
+//! Reference scenarios (filled in later).

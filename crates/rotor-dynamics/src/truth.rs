@@ -1,0 +1,190 @@
+//! The plant's own orbit truth, decided from its contact physics over a trailing window.
+//!
+//! # Rule
+//!
+//! The trailing window of length `truth_window` (default 0.1 s, about three pendulum periods
+//! of the reference machine and tens of whirl turns) is kept as `TRUTH_BINS` bins in a ring
+//! buffer. After every accepted integrator step the step's duration, its time in contact
+//! (trapezoidal in the contact indicator at the step ends) and, when the step ends in
+//! contact, the *unwrapped* contact angle are added to the bin of the step's midpoint. Then
+//!
+//! - no contact at all in the window → `NoTouchdown` (0);
+//! - contact duty (time in contact / window time) below `truth_duty_threshold` (default 0.9)
+//!   → `RubBouncing` (1): the rotor separates and flies between impacts;
+//! - otherwise the contact is permanent; if the contact angle sampled in contact spans at
+//!   least `truth_whirl_turns` full turns (default 1, i.e. 2π) within the window, the contact
+//!   travels round the bore → `FullRub` (3), else it stays on a bounded arc → `Pendulum` (2).
+//!
+//! Spectra of `x` are never used, so the identifier is validated against independent truth.
+//! The signed net angle travel is also kept, so the whirl direction is known (negative:
+//! backward whirl).
+
+use orbit_class::OrbitClass;
+use serde::{Deserialize, Serialize};
+
+/// Number of bins of the trailing window.
+pub const TRUTH_BINS: usize = 100;
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+struct Bin {
+    time: f64,
+    contact_time: f64,
+    angle_min: f64,
+    angle_max: f64,
+    first_angle: f64,
+    last_angle: f64,
+    has_angle: bool,
+}
+
+/// Statistics of the trailing window.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WindowStats {
+    /// Time covered by the window [s].
+    pub time: f64,
+    /// Time in contact within it [s].
+    pub contact_time: f64,
+    /// Contact duty [-].
+    pub duty: f64,
+    /// Span (max − min) of the unwrapped contact angle sampled in contact [rad].
+    pub angle_span: f64,
+    /// Net travel of the contact angle (last − first sample in contact) [rad]; negative for
+    /// backward whirl.
+    pub angle_travel: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct TruthWindow {
+    bins: Vec<Bin>,
+    bin_width: f64,
+    current: i64,
+    duty_threshold: f64,
+    whirl_span: f64,
+}
+
+impl TruthWindow {
+    pub fn new(window: f64, duty_threshold: f64, whirl_turns: f64) -> Self {
+        TruthWindow {
+            bins: vec![Bin::default(); TRUTH_BINS],
+            bin_width: window / TRUTH_BINS as f64,
+            current: 0,
+            duty_threshold,
+            whirl_span: whirl_turns * core::f64::consts::TAU,
+        }
+    }
+
+    /// Adds one accepted step: midpoint time, duration, time in contact and the unwrapped
+    /// contact angle at its end if it ends in contact.
+    pub fn record(&mut self, t_mid: f64, dt: f64, contact_dt: f64, angle: Option<f64>) {
+        let idx = (t_mid / self.bin_width).floor() as i64;
+        if idx > self.current {
+            let gap = (idx - self.current).min(TRUTH_BINS as i64);
+            for k in 0..gap {
+                let j = (idx - k).rem_euclid(TRUTH_BINS as i64) as usize;
+                self.bins[j] = Bin::default();
+            }
+            self.current = idx;
+        }
+        let j = self.current.rem_euclid(TRUTH_BINS as i64) as usize;
+        let b = &mut self.bins[j];
+        b.time += dt;
+        b.contact_time += contact_dt;
+        if let Some(a) = angle {
+            if b.has_angle {
+                b.angle_min = b.angle_min.min(a);
+                b.angle_max = b.angle_max.max(a);
+            } else {
+                b.angle_min = a;
+                b.angle_max = a;
+                b.first_angle = a;
+                b.has_angle = true;
+            }
+            b.last_angle = a;
+        }
+    }
+
+    pub fn stats(&self) -> WindowStats {
+        let mut s = WindowStats::default();
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        let mut first: Option<f64> = None;
+        let mut last = 0.0;
+        // Walk oldest → newest.
+        for k in (0..TRUTH_BINS as i64).rev() {
+            let j = (self.current - k).rem_euclid(TRUTH_BINS as i64) as usize;
+            let b = &self.bins[j];
+            s.time += b.time;
+            s.contact_time += b.contact_time;
+            if b.has_angle {
+                lo = lo.min(b.angle_min);
+                hi = hi.max(b.angle_max);
+                if first.is_none() {
+                    first = Some(b.first_angle);
+                }
+                last = b.last_angle;
+            }
+        }
+        if s.time > 0.0 {
+            s.duty = (s.contact_time / s.time).clamp(0.0, 1.0);
+        }
+        if let Some(f) = first {
+            s.angle_span = hi - lo;
+            s.angle_travel = last - f;
+        }
+        s
+    }
+
+    pub fn classify(&self) -> OrbitClass {
+        let s = self.stats();
+        if s.contact_time <= 0.0 {
+            OrbitClass::NoTouchdown
+        } else if s.duty < self.duty_threshold {
+            OrbitClass::RubBouncing
+        } else if s.angle_span >= self.whirl_span {
+            OrbitClass::FullRub
+        } else {
+            OrbitClass::Pendulum
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn feed(w: &mut TruthWindow, t0: f64, t1: f64, dt: f64, f: impl Fn(f64) -> (bool, f64)) {
+        let mut t = t0;
+        while t < t1 {
+            let (c, a) = f(t + dt);
+            w.record(t + 0.5 * dt, dt, if c { dt } else { 0.0 }, c.then_some(a));
+            t += dt;
+        }
+    }
+
+    #[test]
+    fn rule_on_synthetic_histories() {
+        let mut w = TruthWindow::new(0.1, 0.9, 1.0);
+        assert_eq!(w.classify(), OrbitClass::NoTouchdown);
+        feed(&mut w, 0.0, 0.2, 1e-4, |_| (false, 0.0));
+        assert_eq!(w.classify(), OrbitClass::NoTouchdown);
+        // Contact half of the time: bouncing.
+        feed(&mut w, 0.2, 0.4, 1e-4, |t| {
+            ((t * 100.0).fract() < 0.5, -1.5)
+        });
+        assert_eq!(w.classify(), OrbitClass::RubBouncing);
+        // Permanent contact swinging ±0.3 rad at 30 Hz: pendulum.
+        feed(&mut w, 0.4, 0.6, 1e-4, |t| {
+            (
+                true,
+                -core::f64::consts::FRAC_PI_2 + 0.3 * (188.0 * t).sin(),
+            )
+        });
+        assert_eq!(w.classify(), OrbitClass::Pendulum);
+        // Contact travelling backward at 200 Hz: full rub with negative travel.
+        feed(&mut w, 0.6, 0.8, 1e-4, |t| (true, -1256.0 * t));
+        assert_eq!(w.classify(), OrbitClass::FullRub);
+        assert!(w.stats().angle_travel < -50.0);
+        // A long gap clears the window.
+        feed(&mut w, 5.0, 5.2, 1e-4, |_| (false, 0.0));
+        assert_eq!(w.classify(), OrbitClass::NoTouchdown);
+    }
+}

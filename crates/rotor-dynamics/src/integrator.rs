@@ -6,8 +6,8 @@
 //! `|err_i| / (atol_i + rtol · max(|y_i|, |y_new_i|))` with the per-component absolute
 //! tolerances of [`abs_tolerances`].
 
+use crate::model::{ContactState, Model, N, State};
 use crate::model::{Discrete, ITH, ITI, ITR, IVX, IVXH, IVY, IVYH, IW, IWI, IX, IXH, IY, IYH};
-use crate::model::{Model, N, State};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -48,6 +48,8 @@ pub(crate) struct Trial {
     pub k7: State,
     /// Estimated local error vector.
     pub err: State,
+    /// Contact at the new state.
+    pub contact: ContactState,
 }
 
 /// One Dormand–Prince step of size `h` from `y` with `k1 = f(y)`. The right-hand side is
@@ -63,10 +65,15 @@ pub(crate) fn dopri_step(model: &Model, d: &Discrete, y: &State, k1: &State, h: 
         d,
     );
     let y_new = y + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
-    let k7 = model.rhs(&y_new, d);
+    let (k7, contact) = model.rhs_and_contact(&y_new, d);
     let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
     let _ = (C2, C3, C4, C5); // nodes, documented; the system is autonomous
-    Trial { y: y_new, k7, err }
+    Trial {
+        y: y_new,
+        k7,
+        err,
+        contact,
+    }
 }
 
 /// Per-component absolute tolerances derived from `abs_tol` [m]:

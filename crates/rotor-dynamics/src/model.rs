@@ -105,8 +105,13 @@ pub(crate) struct ContactState {
     pub penetration: f64,
     /// Normal approach velocity δ̇ [m/s].
     pub normal_velocity: f64,
-    /// Contact angle α [rad].
-    pub angle: f64,
+    /// Unit normal `(cos α, sin α)` from the race centre to the rotor centre
+    /// (`(1, 0)` when the centres coincide).
+    pub nx: f64,
+    pub ny: f64,
+    /// Rotor centre relative to the race centre [m].
+    pub rx: f64,
+    pub ry: f64,
     /// Distance rotor centre – race centre [m].
     pub distance: f64,
     pub normal_force: f64,
@@ -206,6 +211,14 @@ pub fn calibrate_damping(c_r: f64, n: f64) -> f64 {
         }
     }
     0.5 * (lo + hi)
+}
+
+impl ContactState {
+    /// Contact angle α = atan2(y, x) of the rotor centre relative to the race centre [rad].
+    #[inline]
+    pub fn angle(&self) -> f64 {
+        self.ry.atan2(self.rx)
+    }
 }
 
 impl Model {
@@ -315,12 +328,17 @@ impl Model {
             effective_clearance: c_eff,
             distance: dist,
             penetration: dist - c_eff,
-            angle: ry.atan2(rx),
+            nx: 1.0,
+            ny: 0.0,
+            rx,
+            ry,
             ..Default::default()
         };
         if dist > 0.0 {
             let nx = rx / dist;
             let ny = ry / dist;
+            cs.nx = nx;
+            cs.ny = ny;
             cs.normal_velocity = vx * nx + vy * ny;
             cs.angle_rate = (rx * vy - ry * vx) / (dist * dist);
             let ri = self.r + c_eff;
@@ -356,11 +374,18 @@ impl Model {
         self.rhs_with(y, d, &cs)
     }
 
+    /// Time derivative and the contact it was computed with.
+    #[inline]
+    pub fn rhs_and_contact(&self, y: &State, d: &Discrete) -> (State, ContactState) {
+        let cs = self.contact(y, d);
+        (self.rhs_with(y, d, &cs), cs)
+    }
+
     /// Time derivative given the already evaluated contact.
     #[inline]
     pub fn rhs_with(&self, y: &State, d: &Discrete, cs: &ContactState) -> State {
         let mut dy = State::zeros();
-        let (sa, ca) = cs.angle.sin_cos();
+        let (sa, ca) = (cs.ny, cs.nx);
         // Contact force on the rotor: −F_n n − F_t t, t = (−sin α, cos α).
         let (fcx, fcy) = if cs.in_contact {
             (

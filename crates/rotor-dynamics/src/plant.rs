@@ -328,8 +328,8 @@ impl Plant {
     fn update_angle(&mut self) {
         let cs = self.contact_now();
         if cs.distance > ANGLE_TRACK_FRACTION * cs.effective_clearance {
-            self.state.unwrapped_angle = cs.angle;
-            self.state.raw_angle = cs.angle;
+            self.state.unwrapped_angle = cs.angle();
+            self.state.raw_angle = cs.angle();
             self.state.angle_valid = true;
         } else {
             self.state.angle_valid = false;
@@ -417,7 +417,7 @@ impl Plant {
             if !err.is_finite() {
                 err = f64::INFINITY;
             }
-            let cs1 = model.contact(&trial.y, &self.state.disc);
+            let cs1 = trial.contact;
             let switch = cs0.in_contact != cs1.in_contact;
             steps += 1;
             if err <= 1.0 && !(switch && h > h_switch * 1.000001) {
@@ -427,13 +427,13 @@ impl Plant {
                 // Unwrap the contact angle.
                 if cs1.distance > ANGLE_TRACK_FRACTION * cs1.effective_clearance {
                     if self.state.angle_valid {
-                        let mut da = cs1.angle - self.state.raw_angle;
+                        let mut da = cs1.angle() - self.state.raw_angle;
                         da -= core::f64::consts::TAU * (da / core::f64::consts::TAU).round();
                         self.state.unwrapped_angle += da;
                     } else {
-                        self.state.unwrapped_angle = cs1.angle;
+                        self.state.unwrapped_angle = cs1.angle();
                     }
-                    self.state.raw_angle = cs1.angle;
+                    self.state.raw_angle = cs1.angle();
                     self.state.angle_valid = true;
                 } else {
                     self.state.angle_valid = false;
@@ -528,7 +528,7 @@ impl Plant {
             contact_force: cs.normal_force,
             friction_force: cs.friction_force,
             slip_velocity: cs.slip_velocity,
-            contact_angle: cs.angle,
+            contact_angle: cs.angle(),
             tdb_temperature: y[ITI],
             rotor_temperature: y[ITR],
             effective_clearance: cs.effective_clearance,

@@ -1,0 +1,137 @@
+//! Runs a reference scenario and writes its outputs as CSV, or reports real-time factors.
+//!
+//! ```text
+//! cargo run --release -p rotor-dynamics --example scenario -- <name> <out.csv> [sample_dt_s]
+//! cargo run --release -p rotor-dynamics --example scenario -- --list
+//! cargo run --release -p rotor-dynamics --example scenario -- --rtf [communication_step_s]
+//! ```
+
+use std::io::Write;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use rotor_dynamics::{Plant, scenarios};
+
+fn run_csv(name: &str, out: &str, dt: f64) -> Result<(), String> {
+    let sc = scenarios::by_name(name).ok_or_else(|| {
+        format!(
+            "unknown scenario `{name}`; expected one of {:?}",
+            scenarios::names()
+        )
+    })?;
+    let mut plant = Plant::new(sc.params.clone()).map_err(|e| e.to_string())?;
+    let file = std::fs::File::create(out).map_err(|e| format!("cannot create {out}: {e}"))?;
+    let mut w = std::io::BufWriter::new(file);
+    writeln!(
+        w,
+        "t,x,y,x_true,y_true,vx,vy,speed,inner_race_speed,contact_force,friction_force,slip_velocity,contact_angle,tdb_temperature,rotor_temperature,effective_clearance,in_contact,orbit_truth,contact_duty,contact_angle_span,contact_angle_travel,tdb_x,tdb_y"
+    )
+    .map_err(|e| e.to_string())?;
+    let n = (sc.stop_time / dt).round() as usize;
+    for i in 0..=n {
+        if i > 0 {
+            plant
+                .advance_to(i as f64 * dt)
+                .map_err(|e| format!("{name}: {e}"))?;
+        }
+        let o = plant.outputs();
+        writeln!(
+            w,
+            "{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.4},{:.4},{:.4},{:.4},{:.6e},{:.5},{:.4},{:.4},{:.6e},{},{},{:.4},{:.4},{:.4},{:.6e},{:.6e}",
+            plant.time(),
+            o.x,
+            o.y,
+            o.x_true,
+            o.y_true,
+            o.vx,
+            o.vy,
+            o.speed,
+            o.inner_race_speed,
+            o.contact_force,
+            o.friction_force,
+            o.slip_velocity,
+            o.contact_angle,
+            o.tdb_temperature,
+            o.rotor_temperature,
+            o.effective_clearance,
+            o.in_contact as u8,
+            o.orbit_truth.code(),
+            o.contact_duty,
+            o.contact_angle_span,
+            o.contact_angle_travel,
+            o.tdb_x,
+            o.tdb_y
+        )
+        .map_err(|e| e.to_string())?;
+    }
+    w.flush().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn rtf(step: f64) -> Result<(), String> {
+    println!("communication step {step} s; real-time factor = simulated time / wall time");
+    println!(
+        "{:<30} {:>8} {:>10} {:>10} {:>10}",
+        "scenario", "sim [s]", "wall [ms]", "RTF", "steps/s"
+    );
+    for sc in scenarios::all() {
+        let mut best = f64::INFINITY;
+        let mut steps = 0;
+        for _ in 0..3 {
+            let mut plant = Plant::new(sc.params.clone()).map_err(|e| e.to_string())?;
+            let n = (sc.stop_time / step).round() as usize;
+            let t0 = Instant::now();
+            for i in 1..=n {
+                plant
+                    .advance_to(i as f64 * step)
+                    .map_err(|e| format!("{}: {e}", sc.name))?;
+                std::hint::black_box(plant.outputs());
+            }
+            best = best.min(t0.elapsed().as_secs_f64());
+            let s = plant.step_stats();
+            steps = s.accepted + s.rejected;
+        }
+        println!(
+            "{:<30} {:>8.2} {:>10.2} {:>10.0} {:>10.0}",
+            sc.name,
+            sc.stop_time,
+            best * 1e3,
+            sc.stop_time / best,
+            steps as f64 / sc.stop_time
+        );
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("--list") => {
+            for s in scenarios::all() {
+                println!("{}\t{}\t{}", s.name, s.stop_time, s.description);
+            }
+            Ok(())
+        }
+        Some("--rtf") => {
+            let step = args.get(1).map_or(Ok(1e-3), |s| s.parse::<f64>());
+            step.map_err(|e| format!("communication step: {e}"))
+                .and_then(rtf)
+        }
+        Some(name) if args.len() >= 2 => {
+            let dt = args.get(2).map_or(Ok(1e-4), |s| s.parse::<f64>());
+            dt.map_err(|e| format!("sample_dt_s: {e}"))
+                .and_then(|dt| run_csv(name, &args[1], dt))
+        }
+        _ => Err(
+            "usage: scenario <name> <out.csv> [sample_dt_s] | --list | --rtf [communication_step_s]"
+                .into(),
+        ),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

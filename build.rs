@@ -1,1 +1,4 @@
-fn main() {}
+//! Generates the variable table of the OrbitIdentifier FMU from `modelDescription.xml`.
+fn main() {
+    fmu_codegen::build(&fmu_export::LOG_CATEGORIES);
+}

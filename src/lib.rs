@@ -1,1 +1,234 @@
-//! OrbitIdentifier FMU (work in progress).
+//! **OrbitIdentifier**: an FMI 2.0 Co-Simulation unit that identifies the orbit response of a
+//! rotor on its touchdown bearings from its displacements `x`, `y`.
+//!
+//! The identification itself is the [`orbit_id`] crate; this crate maps its settings and
+//! decision onto the variables of `modelDescription.xml` and resamples the inputs.
+//!
+//! # Sampling
+//!
+//! The identifier samples its inputs at `sample_rate`, on the grid `t_k = t_start + k /
+//! sample_rate`, whatever the communication step. A step from `t` to `t + h` pushes every grid
+//! sample in its interval, so a long step pushes many samples and a step shorter than the
+//! sample period may push none. How the value at `t_k` is formed is set by
+//! `input_interpolation`:
+//!
+//! * `0` (hold, default): samples in `[t, t + h)` take the inputs set for the communication
+//!   point `t` (zero-order hold, no delay). Exact when the master's step is the sample period.
+//! * `1` (linear): samples in `[t_prev, t)` are interpolated linearly between the inputs of the
+//!   previous communication point `t_prev` and those of `t`. This is exact for signals linear
+//!   between communication points, at the price of one communication step of delay.
+//!
+//! Outputs change only when an analysis completes (every `hop` samples once the window has
+//! filled); they are `discrete`.
+#![deny(unsafe_code)]
+
+use fmu_export::{Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
+use orbit_class::OrbitClass;
+use orbit_id::{Decision, Detector, Settings, Taper};
+use serde::{Deserialize, Serialize};
+
+/// The code generated from `modelDescription.xml`: GUID, value references, variable table and
+/// the `Variables` struct.
+#[allow(dead_code, clippy::all)]
+pub mod model_description {
+    include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
+}
+use model_description::Variables;
+
+/// How samples between communication points are formed (`input_interpolation`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Interpolation {
+    Hold,
+    Linear,
+}
+
+/// The OrbitIdentifier model: the detector and the resampling state.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct OrbitIdentifier {
+    detector: Detector,
+    interpolation: Interpolation,
+    start_time: f64,
+    sample_rate: f64,
+    /// Index of the next grid sample to push.
+    next_sample: u64,
+    /// Inputs at the previous communication point (linear interpolation).
+    previous: Option<(f64, f64, f64)>,
+}
+
+/// The detector settings from the FMU parameters: physics-derived defaults for `clearance`
+/// and `sample_rate`, each overridden where its parameter is not 0 (or differs from the
+/// derived value, for the ratios).
+pub fn settings_from(vars: &Variables) -> Result<Settings, String> {
+    let mut s = if vars.pendulum_frequency > 0.0 {
+        Settings::derived_with_pendulum(vars.clearance, vars.sample_rate, vars.pendulum_frequency)
+    } else {
+        Settings::derived(vars.clearance, vars.sample_rate)
+    };
+    let positive = |name: &str, v: i32| -> Result<Option<usize>, String> {
+        match v {
+            0 => Ok(None),
+            v if v > 0 => Ok(Some(v as usize)),
+            v => Err(format!(
+                "parameter `{name}` = {v}, expected 0 (derived) or a positive number of samples"
+            )),
+        }
+    };
+    if let Some(w) = positive("window_len", vars.window_len)? {
+        s = s.with_window_len(w);
+    }
+    if let Some(h) = positive("hop", vars.hop)? {
+        s.hop = h;
+    }
+    s.taper = Taper::from_code(vars.taper).ok_or_else(|| {
+        format!(
+            "parameter `taper` = {}, expected 0 (rectangular) or 1 (Hann)",
+            vars.taper
+        )
+    })?;
+    s.no_touchdown_ratio = vars.no_touchdown_ratio;
+    s.contact_ratio = vars.contact_ratio;
+    if vars.split_frequency > 0.0 {
+        s.split_frequency = vars.split_frequency;
+    }
+    s.amplitude_split = vars.amplitude_split;
+    s.centroid_split = vars.centroid_split;
+    if vars.peak_threshold > 0.0 {
+        s.peak_threshold = vars.peak_threshold;
+    }
+    if vars.min_line_amplitude > 0.0 {
+        s.min_line_amplitude = vars.min_line_amplitude;
+    }
+    s.hysteresis = u32::try_from(vars.hysteresis).map_err(|_| {
+        format!(
+            "parameter `hysteresis` = {}, expected at least 1",
+            vars.hysteresis
+        )
+    })?;
+    s.validate().map_err(|e| format!("parameter {e}"))?;
+    Ok(s)
+}
+
+fn write_outputs(vars: &mut Variables, d: &Decision, det: &Detector) {
+    vars.orbit_class = d.class.code();
+    vars.mean_radius_ratio = d.mean_radius_ratio;
+    vars.dominant_frequency = d.dominant_frequency;
+    vars.whirl_frequency = d.whirl_frequency;
+    vars.confidence = d.confidence;
+    vars.ready = d.ready;
+    vars.raw_class = d.raw_class.code();
+    vars.paper_class = d.paper_class.code();
+    vars.horizontal_amplitude_ratio = d.horizontal_amplitude_ratio;
+    vars.centroid_ratio = d.centroid_ratio;
+    vars.noise_std = d.noise_std;
+    vars.full_rub_score = d.full_rub_score;
+    vars.analyses = i32::try_from(d.analyses).unwrap_or(i32::MAX);
+    vars.rejected_samples = i32::try_from(det.rejected()).unwrap_or(i32::MAX);
+}
+
+impl OrbitIdentifier {
+    /// Index of the first grid sample at or after `t` (with a relative tolerance of 1e-9 of a
+    /// sample period, so round-off in the master's clock does not drop or repeat a sample).
+    fn first_index_at_or_after(&self, t: f64) -> u64 {
+        let k = ((t - self.start_time) * self.sample_rate - 1e-9).ceil();
+        if k > 0.0 { k as u64 } else { 0 }
+    }
+
+    fn grid_time(&self, k: u64) -> f64 {
+        self.start_time + k as f64 / self.sample_rate
+    }
+
+    /// Pushes grid samples up to (excluding) `until`, with the value `at(t_k)`.
+    fn push_until(&mut self, until: f64, at: impl Fn(f64) -> (f64, f64), log: &mut dyn EventLog) {
+        let end = self.first_index_at_or_after(until);
+        while self.next_sample < end {
+            let tk = self.grid_time(self.next_sample);
+            let (x, y) = at(tk);
+            let before = self.detector.decision().class;
+            if self.detector.push(x, y) && log.enabled() {
+                let after = self.detector.decision().class;
+                if after != before {
+                    log.event(format_args!(
+                        "t = {tk:.6} s: orbit class {} -> {} ({}), confidence {:.2}",
+                        before.code(),
+                        after.code(),
+                        after,
+                        self.detector.decision().confidence
+                    ));
+                }
+            }
+            self.next_sample += 1;
+        }
+    }
+}
+
+impl FmuModel for OrbitIdentifier {
+    type Vars = Variables;
+
+    fn info() -> &'static ModelInfo {
+        &model_description::MODEL_INFO
+    }
+
+    fn initialize(vars: &mut Variables, env: &Environment) -> Result<Self, String> {
+        let settings = settings_from(vars)?;
+        let interpolation = match vars.input_interpolation {
+            0 => Interpolation::Hold,
+            1 => Interpolation::Linear,
+            v => {
+                return Err(format!(
+                    "parameter `input_interpolation` = {v}, expected 0 (hold) or 1 (linear)"
+                ));
+            }
+        };
+        let sample_rate = settings.sample_rate;
+        let detector = Detector::new(settings).map_err(|e| format!("parameter {e}"))?;
+        write_outputs(vars, detector.decision(), &detector);
+        Ok(OrbitIdentifier {
+            detector,
+            interpolation,
+            start_time: env.start_time,
+            sample_rate,
+            next_sample: 0,
+            previous: None,
+        })
+    }
+
+    fn do_step(
+        &mut self,
+        vars: &mut Variables,
+        time: f64,
+        step: f64,
+        log: &mut dyn EventLog,
+    ) -> Result<StepOutcome, String> {
+        let (x, y) = (vars.x, vars.y);
+        match self.interpolation {
+            Interpolation::Hold => self.push_until(time + step, |_| (x, y), log),
+            Interpolation::Linear => {
+                if let Some((tp, xp, yp)) = self.previous {
+                    let span = time - tp;
+                    self.push_until(
+                        time,
+                        |tk| {
+                            let a = if span > 0.0 {
+                                ((tk - tp) / span).clamp(0.0, 1.0)
+                            } else {
+                                1.0
+                            };
+                            (xp + a * (x - xp), yp + a * (y - yp))
+                        },
+                        log,
+                    );
+                }
+                self.previous = Some((time, x, y));
+            }
+        }
+        write_outputs(vars, self.detector.decision(), &self.detector);
+        Ok(StepOutcome::Completed)
+    }
+}
+
+fmu_export::export_fmu!(OrbitIdentifier);
+
+/// The class an output code stands for (for users of the crate's Rust API).
+pub fn class_of(code: i32) -> Option<OrbitClass> {
+    OrbitClass::from_code(code)
+}

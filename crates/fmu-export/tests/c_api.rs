@@ -4,7 +4,7 @@ use fmu_export::harness::{Fmu, FmuState, InstantiateArgs, free_null, null_compon
 use fmu_export::{Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
 use serde::{Deserialize, Serialize};
 
-#[allow(dead_code)]
+#[allow(dead_code, clippy::all)]
 mod generated {
     include!(concat!(env!("OUT_DIR"), "/test_model.rs"));
 }

@@ -162,7 +162,20 @@ impl Settings {
     /// at `sample_rate` (Hz). See each field for its derivation. The result may still fail
     /// [`validate`](Self::validate) if the inputs themselves are out of range.
     pub fn derived(clearance: f64, sample_rate: f64) -> Settings {
-        let pendulum_frequency = pendulum_frequency(clearance, STANDARD_GRAVITY);
+        Self::derived_with_pendulum(
+            clearance,
+            sample_rate,
+            pendulum_frequency(clearance, STANDARD_GRAVITY),
+        )
+    }
+
+    /// As [`derived`](Self::derived), for a known pendulum frequency (Hz) instead of the one of
+    /// a rigid support, `sqrt(g/c)/2π`: the window and `split_frequency` follow from it.
+    pub fn derived_with_pendulum(
+        clearance: f64,
+        sample_rate: f64,
+        pendulum_frequency: f64,
+    ) -> Settings {
         let window = (WINDOW_PENDULUM_PERIODS * sample_rate / pendulum_frequency).ceil();
         let window_len = if window.is_finite() && window > 0.0 {
             (window as usize).clamp(32, MAX_WINDOW)
@@ -187,6 +200,15 @@ impl Settings {
             min_line_amplitude: 1e-3 * clearance,
             hysteresis: 3,
         }
+    }
+
+    /// The same settings with another window length (samples): the hop and the line threshold,
+    /// which are derived from the window, follow it.
+    pub fn with_window_len(mut self, window_len: usize) -> Settings {
+        self.window_len = window_len;
+        self.hop = (window_len / 4).max(1);
+        self.peak_threshold = (window_len.next_power_of_two() as f64 / LINE_FALSE_ALARM).ln();
+        self
     }
 
     /// The FFT size: the next power of two ≥ `window_len`, samples.

@@ -1,0 +1,137 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="OrbitIdentifier"
+  guid="{98741a02-1b2a-4fd2-b0a3-11335c168a20}"
+  description="Identifies the orbit response of a horizontal rotor on its touchdown bearings (none, combined rub and bouncing, pendulum vibration, full rub) from the rotor displacements"
+  version="0.1.0"
+  author="touchdown"
+  license="MIT OR Apache-2.0"
+  generationTool="touchdown fmu-export"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+  <CoSimulation
+    modelIdentifier="OrbitIdentifier"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
+    <Unit name="1"/>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Changes of the reported orbit class"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusDiscard" description="Steps that cannot be completed"/>
+    <Category name="logStatusError" description="Errors (always logged)"/>
+    <Category name="logStatusFatal" description="Fatal errors (always logged)"/>
+    <Category name="logAll" description="Everything"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="1e-4"/>
+  <ModelVariables>
+    <!-- 1 --><ScalarVariable name="x" valueReference="0" causality="input" variability="continuous" description="Horizontal displacement of the rotor centre relative to the TDB centre">
+      <Real start="0" unit="m"/></ScalarVariable>
+    <!-- 2 --><ScalarVariable name="y" valueReference="1" causality="input" variability="continuous" description="Vertical displacement of the rotor centre relative to the TDB centre, up positive">
+      <Real start="0" unit="m"/></ScalarVariable>
+    <!-- 3 --><ScalarVariable name="orbit_class" valueReference="10" causality="output" variability="discrete" description="Identified orbit response, debounced: 0 no touchdown, 1 combined rub and bouncing, 2 pendulum vibration, 3 full rub">
+      <Integer/></ScalarVariable>
+    <!-- 4 --><ScalarVariable name="mean_radius_ratio" valueReference="11" causality="output" variability="discrete" description="Mean radial displacement over the analysis window divided by the clearance (noise corrected)">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 5 --><ScalarVariable name="dominant_frequency" valueReference="12" causality="output" variability="discrete" description="Frequency of the dominant spectral line of x; 0 when no line stands out of the noise">
+      <Real unit="Hz"/></ScalarVariable>
+    <!-- 6 --><ScalarVariable name="whirl_frequency" valueReference="13" causality="output" variability="discrete" description="Signed whirl frequency from the full spectrum of x + i y: positive forward, negative backward; 0 when no whirl line">
+      <Real unit="Hz"/></ScalarVariable>
+    <!-- 7 --><ScalarVariable name="confidence" valueReference="14" causality="output" variability="discrete" description="Confidence in orbit_class, 0 to 1">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 8 --><ScalarVariable name="ready" valueReference="15" causality="output" variability="discrete" description="False until the first analysis window has filled">
+      <Boolean/></ScalarVariable>
+    <!-- 9 --><ScalarVariable name="raw_class" valueReference="16" causality="output" variability="discrete" description="Class of the latest analysis alone (not debounced)">
+      <Integer/></ScalarVariable>
+    <!-- 10 --><ScalarVariable name="paper_class" valueReference="17" causality="output" variability="discrete" description="Class by the source paper's rule alone (uncorrected mean radius, then the dominant frequency of x)">
+      <Integer/></ScalarVariable>
+    <!-- 11 --><ScalarVariable name="horizontal_amplitude_ratio" valueReference="18" causality="output" variability="discrete" description="Horizontal amplitude sqrt(2 var x) divided by the clearance (noise corrected)">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 12 --><ScalarVariable name="centroid_ratio" valueReference="19" causality="output" variability="discrete" description="Distance of the orbit centre from the bore centre divided by the clearance">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 13 --><ScalarVariable name="noise_std" valueReference="20" causality="output" variability="discrete" description="Estimated standard deviation of the sensor noise per axis">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 14 --><ScalarVariable name="full_rub_score" valueReference="21" causality="output" variability="discrete" description="Combined vote of the contact cues, -1 to 1: positive full rub, negative pendulum, 0 when not in permanent contact">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 15 --><ScalarVariable name="analyses" valueReference="22" causality="output" variability="discrete" description="Number of analyses (FFT hops) so far">
+      <Integer/></ScalarVariable>
+    <!-- 16 --><ScalarVariable name="rejected_samples" valueReference="23" causality="output" variability="discrete" description="Samples ignored because x or y was not finite or absurdly large">
+      <Integer/></ScalarVariable>
+    <!-- 17 --><ScalarVariable name="clearance" valueReference="100" causality="parameter" variability="fixed" description="Radial clearance of the touchdown bearing">
+      <Real start="0.25e-3" min="1e-6" max="0.1" unit="m"/></ScalarVariable>
+    <!-- 18 --><ScalarVariable name="sample_rate" valueReference="101" causality="parameter" variability="fixed" description="Rate at which the identifier samples its inputs, whatever the communication step">
+      <Real start="10000" min="10" max="10e6" unit="Hz"/></ScalarVariable>
+    <!-- 19 --><ScalarVariable name="pendulum_frequency" valueReference="102" causality="parameter" variability="fixed" description="Expected pendulum frequency; 0 derives sqrt(g/clearance)/(2 pi)">
+      <Real start="0" min="0" max="1e4" unit="Hz"/></ScalarVariable>
+    <!-- 20 --><ScalarVariable name="window_len" valueReference="103" causality="parameter" variability="fixed" description="Analysis window, samples; 0 derives four pendulum periods">
+      <Integer start="0" min="0" max="1048576"/></ScalarVariable>
+    <!-- 21 --><ScalarVariable name="hop" valueReference="104" causality="parameter" variability="fixed" description="Samples between analyses; 0 derives window_len/4">
+      <Integer start="0" min="0" max="1048576"/></ScalarVariable>
+    <!-- 22 --><ScalarVariable name="taper" valueReference="105" causality="parameter" variability="fixed" description="Taper before the FFT: 0 rectangular, 1 Hann">
+      <Integer start="1" min="0" max="1"/></ScalarVariable>
+    <!-- 23 --><ScalarVariable name="no_touchdown_ratio" valueReference="106" causality="parameter" variability="fixed" description="Mean radius ratio below which the rotor is taken as centred (no touchdown)">
+      <Real start="0.5" min="0" max="1" unit="1"/></ScalarVariable>
+    <!-- 24 --><ScalarVariable name="contact_ratio" valueReference="107" causality="parameter" variability="fixed" description="Mean radius ratio at and above which the rotor is in permanent contact; between no_touchdown_ratio and this: combined rub and bouncing">
+      <Real start="0.96" min="0" max="2" unit="1"/></ScalarVariable>
+    <!-- 25 --><ScalarVariable name="split_frequency" valueReference="108" causality="parameter" variability="fixed" description="Frequency separating pendulum (below) from full rub (above); 0 derives twice the pendulum frequency">
+      <Real start="0" min="0" max="1e6" unit="Hz"/></ScalarVariable>
+    <!-- 26 --><ScalarVariable name="amplitude_split" valueReference="109" causality="parameter" variability="fixed" description="Horizontal amplitude ratio separating pendulum (below) from full rub (above)">
+      <Real start="0.7071067811865476" min="0" max="2" unit="1"/></ScalarVariable>
+    <!-- 27 --><ScalarVariable name="centroid_split" valueReference="110" causality="parameter" variability="fixed" description="Orbit-centre ratio below which the orbit is centred (full rub)">
+      <Real start="0.236" min="0" max="2" unit="1"/></ScalarVariable>
+    <!-- 28 --><ScalarVariable name="peak_threshold" valueReference="111" causality="parameter" variability="fixed" description="Power ratio over the noise floor a spectral line must exceed; 0 derives ln(N/1e-3)">
+      <Real start="0" min="0" max="1e6" unit="1"/></ScalarVariable>
+    <!-- 29 --><ScalarVariable name="min_line_amplitude" valueReference="112" causality="parameter" variability="fixed" description="Smallest amplitude of a spectral line that counts; 0 derives 1e-3 clearance">
+      <Real start="0" min="0" max="1" unit="m"/></ScalarVariable>
+    <!-- 30 --><ScalarVariable name="hysteresis" valueReference="113" causality="parameter" variability="fixed" description="Consecutive analyses a new class must win before it is reported">
+      <Integer start="3" min="1" max="1000"/></ScalarVariable>
+    <!-- 31 --><ScalarVariable name="input_interpolation" valueReference="114" causality="parameter" variability="fixed" description="How samples between communication points are formed: 0 hold the inputs of the current communication point, 1 interpolate linearly between the last two communication points (one communication step of delay)">
+      <Integer start="0" min="0" max="1"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -139,7 +139,16 @@ pub struct State {
     filled: usize,
     /// Samples since the last analysis.
     since: usize,
+    /// The FFT of the window has been computed (the first half of an analysis) and the
+    /// spectra and decision (the second half) run at the start of the next push.
+    pending: bool,
+    /// Running window sums (add the new sample, subtract the one leaving).
     sums: Sums,
+    /// Sums of the samples since the last re-anchoring; after `window_len` samples they are
+    /// the exact window sums and replace `sums`, so rounding in the subtractions never
+    /// accumulates beyond one window.
+    fresh: Sums,
+    fresh_count: usize,
     debounce: Debounce,
     decision: Decision,
     samples: u64,
@@ -154,7 +163,10 @@ impl State {
             head: 0,
             filled: 0,
             since: 0,
+            pending: false,
             sums: Sums::default(),
+            fresh: Sums::default(),
+            fresh_count: 0,
             debounce: Debounce::default(),
             decision: Decision::default(),
             samples: 0,
@@ -171,7 +183,7 @@ impl State {
                 self.ys.len()
             ));
         }
-        if self.head >= l || self.filled > l || self.since > s.hop.max(l) {
+        if self.head >= l || self.filled > l || self.since > s.hop.max(l) || self.fresh_count >= l {
             return Err(format!(
                 "ring indices head = {}, filled = {}, since = {} inconsistent with window_len = {l}",
                 self.head, self.filled, self.since
@@ -304,11 +316,17 @@ impl Detector {
             .check(&settings)
             .map_err(|e| format!("detector state does not fit its settings: {e}"))?;
         let engine = Engine::new(&settings);
-        Ok(Detector {
+        let mut det = Detector {
             settings,
             state,
             engine,
-        })
+        };
+        if det.state.pending {
+            // The FFT buffer is not serialised: redo the first half of the pending analysis
+            // from the window, which has not changed since.
+            det.start_analysis();
+        }
+        Ok(det)
     }
 
     /// The settings the detector runs with.
@@ -346,7 +364,10 @@ impl Detector {
         st.head = 0;
         st.filled = 0;
         st.since = 0;
+        st.pending = false;
         st.sums = Sums::default();
+        st.fresh = Sums::default();
+        st.fresh_count = 0;
         st.debounce = Debounce::default();
         st.decision = Decision::default();
         st.samples = 0;
@@ -355,11 +376,18 @@ impl Detector {
 
     /// Pushes one sample of the displacements `x` (horizontal) and `y` (vertical, up), m,
     /// relative to the bearing centre. Updates the window sums in O(1); once the window is
-    /// full, runs an analysis every `hop` samples. Returns true when an analysis completed
-    /// (the decision may have changed). Never allocates.
+    /// full, runs an analysis every `hop` samples. Never allocates.
+    ///
+    /// To bound the worst case per sample, an analysis is split over two pushes: the push
+    /// that completes the window (the first time) or the hop copies and transforms the
+    /// window (one FFT); the next accepted push first evaluates the spectra and updates the
+    /// decision, then takes its own sample. Returns true when a decision update completed in
+    /// this call, i.e. one sample after the hop; [`flush`](Self::flush) completes a pending
+    /// analysis at the end of a record.
     ///
     /// A sample with a non-finite coordinate or one larger than [`MAX_ABS_RATIO`] clearances
-    /// is counted in [`rejected`](Self::rejected) and otherwise ignored (returns false).
+    /// is counted in [`rejected`](Self::rejected) and otherwise ignored: nothing else changes
+    /// and the call returns false.
     #[inline]
     pub fn push(&mut self, x: f64, y: f64) -> bool {
         let lim = MAX_ABS_RATIO * self.settings.clearance;
@@ -368,6 +396,7 @@ impl Detector {
             self.state.rejected += 1;
             return false;
         }
+        let finished = self.flush();
         let l = self.settings.window_len;
         let st = &mut self.state;
         let h = st.head;
@@ -383,25 +412,89 @@ impl Detector {
         }
         st.xs[h] = x;
         st.ys[h] = y;
+        let (x2, y2) = (x * x, y * y);
+        let r = (x2 + y2).sqrt();
         st.sums.x += x;
         st.sums.y += y;
-        st.sums.xx += x * x;
-        st.sums.yy += y * y;
-        st.sums.r += (x * x + y * y).sqrt();
+        st.sums.xx += x2;
+        st.sums.yy += y2;
+        st.sums.r += r;
+        st.fresh.x += x;
+        st.fresh.y += y;
+        st.fresh.xx += x2;
+        st.fresh.yy += y2;
+        st.fresh.r += r;
+        st.fresh_count += 1;
+        if st.fresh_count == l {
+            st.sums = st.fresh;
+            st.fresh = Sums::default();
+            st.fresh_count = 0;
+        }
         st.head = if h + 1 == l { 0 } else { h + 1 };
         st.samples += 1;
         st.since += 1;
-        if st.filled == l && (st.since >= self.settings.hop || !st.decision.ready) {
+        if st.filled == l && (st.since >= self.settings.hop || st.decision.analyses == 0) {
             st.since = 0;
-            self.analyse();
+            st.pending = true;
+            self.start_analysis();
+        }
+        finished
+    }
+
+    /// True between the two halves of an analysis (the FFT is done, the decision update runs
+    /// at the next push or [`flush`](Self::flush)).
+    pub fn analysis_pending(&self) -> bool {
+        self.state.pending
+    }
+
+    /// Completes a pending analysis (see [`push`](Self::push)); returns true if there was
+    /// one. Never allocates.
+    pub fn flush(&mut self) -> bool {
+        if self.state.pending {
+            self.state.pending = false;
+            self.finish_analysis();
             true
         } else {
             false
         }
     }
 
-    /// One analysis of the full window.
-    fn analyse(&mut self) {
+    /// First half of an analysis: the window, mean removed and tapered, into the FFT.
+    fn start_analysis(&mut self) {
+        let s = &self.settings;
+        let st = &self.state;
+        let en = &mut self.engine;
+        let l = s.window_len;
+        let lf = l as f64;
+        // Copy the window, oldest first, mean removed and tapered, zero padded.
+        let acc = st.sums;
+        let mx = acc.x / lf;
+        let my = acc.y / lf;
+        let h = st.head;
+        let older = l - h;
+        copy_tapered(
+            &st.xs[h..],
+            &st.ys[h..],
+            &en.taper[..older],
+            &mut en.buf[..older],
+            mx,
+            my,
+        );
+        copy_tapered(
+            &st.xs[..h],
+            &st.ys[..h],
+            &en.taper[older..],
+            &mut en.buf[older..l],
+            mx,
+            my,
+        );
+        en.buf[l..].fill(Complex64::new(0.0, 0.0));
+
+        en.fft.process_with_scratch(&mut en.buf, &mut en.scratch);
+    }
+
+    /// Second half of an analysis: spectra, noise floor, cues, decision, debounce.
+    fn finish_analysis(&mut self) {
         let s = &self.settings;
         let st = &mut self.state;
         let en = &mut self.engine;
@@ -409,41 +502,41 @@ impl Detector {
         let n = en.buf.len();
         let lf = l as f64;
         let c = s.clearance;
-
-        // Copy the window, oldest first, mean removed and tapered; recompute the sums exactly
-        // on the way so that rounding in the running sums never accumulates.
-        let mx_run = st.sums.x / lf;
-        let my_run = st.sums.y / lf;
-        let mut acc = Sums::default();
-        let h = st.head;
-        let ring = st.xs[h..]
-            .iter()
-            .zip(&st.ys[h..])
-            .chain(st.xs[..h].iter().zip(&st.ys[..h]));
-        for ((b, &w), (&x, &y)) in en.buf.iter_mut().zip(&en.taper).zip(ring) {
-            acc.x += x;
-            acc.y += y;
-            acc.xx += x * x;
-            acc.yy += y * y;
-            acc.r += (x * x + y * y).sqrt();
-            *b = Complex64::new((x - mx_run) * w, (y - my_run) * w);
-        }
-        en.buf[l..].fill(Complex64::new(0.0, 0.0));
-        st.sums = acc;
-
-        en.fft.process_with_scratch(&mut en.buf, &mut en.scratch);
-
-        for (p, z) in en.pz.iter_mut().zip(&en.buf) {
-            *p = z.norm_sqr();
-        }
-        for k in 0..=n / 2 {
-            let a = en.buf[k];
-            let b = en.buf[(n - k) % n].conj();
-            en.px[k] = ((a + b) * 0.5).norm_sqr();
-        }
+        let acc = st.sums;
+        let mx = acc.x / lf;
+        let my = acc.y / lf;
 
         // Bins inside the main lobe of DC (±2 resolution cells of the window) are not used.
         let kmin = ((2 * n).div_ceil(l)).clamp(1, n / 2 - 1);
+        let half = n / 2;
+        // Power spectra of z and x, and their peaks, in one pass over k and N − k.
+        let (mut kx, mut bx) = (kmin, f64::NEG_INFINITY);
+        let (mut kz, mut bz) = (kmin, f64::NEG_INFINITY);
+        en.pz[0] = en.buf[0].norm_sqr();
+        en.px[0] = en.buf[0].re * en.buf[0].re;
+        for k in 1..=half {
+            let a = en.buf[k];
+            let b = en.buf[n - k];
+            let (pa, pb) = (a.norm_sqr(), b.norm_sqr());
+            en.pz[k] = pa;
+            en.pz[n - k] = pb;
+            let p = 0.25 * (a + b.conj()).norm_sqr();
+            en.px[k] = p;
+            if k >= kmin {
+                if k < half && p > bx {
+                    bx = p;
+                    kx = k;
+                }
+                if pa > bz {
+                    bz = pa;
+                    kz = k;
+                }
+                if pb > bz {
+                    bz = pb;
+                    kz = n - k;
+                }
+            }
+        }
         let floor_z = noise_floor(&en.pz[kmin..=n - kmin]);
         let floor_x = 0.5 * floor_z;
         let sigma2 = floor_z / (2.0 * en.taper_sq_sum);
@@ -452,14 +545,12 @@ impl Detector {
         let min_amp = s.min_line_amplitude;
 
         // Dominant line of x.
-        let kx = argmax(&en.px[kmin..n / 2]) + kmin;
         let px_peak = en.px[kx];
         let fx = (kx as f64 + parabolic(en.px[kx - 1], px_peak, en.px[kx + 1])) * df;
         let x_line =
             px_peak > threshold * floor_x && 2.0 * px_peak.sqrt() / en.taper_sum >= min_amp;
 
         // Dominant line of the full spectrum of z = x + i·y, either sign.
-        let kz = argmax(&en.pz[kmin..=n - kmin]) + kmin;
         let pz_peak = en.pz[kz];
         let z_line = pz_peak > threshold * floor_z && pz_peak.sqrt() / en.taper_sum >= min_amp;
         let around = |k: usize| en.pz[k - 1] + en.pz[k] + en.pz[(k + 1) % n];
@@ -479,8 +570,6 @@ impl Detector {
         let whirl = z_line && direction.abs() > DIRECTIONAL;
 
         // Window statistics, noise corrected.
-        let mx = acc.x / lf;
-        let my = acc.y / lf;
         let var_x = (acc.xx / lf - mx * mx).max(0.0);
         let mean_r = acc.r / lf;
         // Rice: E[r] ≈ s + σ²/(2s) for a point at radius s under 2-D noise σ per axis;
@@ -550,6 +639,14 @@ impl Detector {
     }
 }
 
+/// Copies one contiguous part of the ring into the FFT buffer, mean removed and tapered.
+#[inline]
+fn copy_tapered(xs: &[f64], ys: &[f64], taper: &[f64], out: &mut [Complex64], mx: f64, my: f64) {
+    for (((&x, &y), &w), b) in xs.iter().zip(ys).zip(taper).zip(out.iter_mut()) {
+        *b = Complex64::new((x - mx) * w, (y - my) * w);
+    }
+}
+
 /// Confidence of a threshold decision taken at distance `d ≥ 0` from the threshold: 0.5 at
 /// the threshold, → 1 far from it.
 fn margin(d: f64) -> f64 {
@@ -561,19 +658,6 @@ fn margin(d: f64) -> f64 {
 fn freq_vote(f: f64, split: f64) -> f64 {
     let f = f.abs().max(1e-9 * split);
     (FREQ_VOTE_GAIN * (f / split).log2()).tanh()
-}
-
-/// Index of the largest element (the first of equals).
-fn argmax(v: &[f64]) -> usize {
-    let mut best = 0;
-    let mut top = f64::NEG_INFINITY;
-    for (i, &p) in v.iter().enumerate() {
-        if p > top {
-            top = p;
-            best = i;
-        }
-    }
-    best
 }
 
 /// Offset (in bins, within ±½) of the vertex of the parabola through the logarithms of a
@@ -594,25 +678,44 @@ fn parabolic(left: f64, mid: f64, right: f64) -> f64 {
 ///
 /// The periodogram of white Gaussian noise is exponentially distributed with mean μ. The
 /// estimate is an iterated clipped mean: keep the bins below `T·μ` (T = 4), whose mean is
-/// `κ·μ` with `κ = (1 − (1 + T)e^−T)/(1 − e^−T)`, divide by κ, repeat until it settles.
+/// `κ·μ` with `κ = (1 − (1 + T)e^−T)/(1 − e^−T)`, divide by κ, repeat until it settles
+/// (≤ 3 passes). It starts from the smallest of 8 block means (a block without lines is
+/// already close). Every fourth bin is used: with a taper and zero padding neighbouring bins
+/// are correlated anyway; 512 of the 2048 bins at the defaults estimate the floor within
+/// about 5 % (power), i.e. the noise standard deviation within about 2.5 %.
 pub(crate) fn noise_floor(p: &[f64]) -> f64 {
     const T: f64 = 4.0;
-    // (1 − 5 e^−4)/(1 − e^−4)
-    let kappa = (1.0 - 5.0 * (-T).exp()) / (1.0 - (-T).exp());
-    let mut mu = p.iter().sum::<f64>() / p.len() as f64;
-    for _ in 0..8 {
+    const BLOCKS: usize = 8;
+    const STRIDE: usize = 4;
+    let kappa = (1.0 - (1.0 + T) * (-T).exp()) / (1.0 - (-T).exp());
+    let len = p.len().div_ceil(STRIDE);
+    if len == 0 {
+        return 0.0;
+    }
+    let per = len.div_ceil(BLOCKS);
+    let mut mu = f64::INFINITY;
+    let mut total = 0.0;
+    for block in p.chunks(STRIDE * per) {
+        let sum: f64 = block.iter().step_by(STRIDE).sum();
+        total += sum;
+        mu = mu.min(sum / block.len().div_ceil(STRIDE) as f64);
+    }
+    if mu.is_nan() || mu <= 0.0 {
+        mu = total / len as f64;
+    }
+    for _ in 0..3 {
         let lim = T * mu;
-        let (mut sum, mut cnt) = (0.0, 0usize);
-        for &v in p {
-            if v <= lim {
-                sum += v;
-                cnt += 1;
-            }
+        let (mut sum, mut cnt) = (0.0, 0.0);
+        for &v in p.iter().step_by(STRIDE) {
+            // Branch-free: the comparison is unpredictable on noise.
+            let keep = if v <= lim { 1.0 } else { 0.0 };
+            sum += keep * v;
+            cnt += keep;
         }
-        if cnt == 0 {
+        if cnt == 0.0 {
             break;
         }
-        let next = sum / cnt as f64 / kappa;
+        let next = sum / cnt / kappa;
         let settled = (mu - next).abs() <= 1e-3 * mu;
         mu = next;
         if settled {

@@ -21,13 +21,12 @@
 //! Σx², Σy², Σr). Once the window is full, every `hop` samples one analysis runs:
 //!
 //! 1. The window is copied oldest first, its mean removed, multiplied by the taper (Hann by
-//!    default) and zero padded to the FFT size `N` (next power of two ≥ `window_len`); the
-//!    running sums are recomputed exactly on the way, so rounding never accumulates.
+//!    default) and zero padded to the FFT size `N` (next power of two ≥ `window_len`).
 //! 2. **One** complex FFT of `z = x + i·y` gives the full spectrum `Z`, and the spectrum of
 //!    `x` follows as `X_k = (Z_k + conj Z_{N−k})/2`.
-//! 3. Noise floor: the iterated clipped mean of `|Z_k|²` (robust to the few line bins) gives the
-//!    white-noise power per bin and so the noise standard deviation per axis `σ̂`
-//!    (`E|Z_k|² = 2σ²Σw²`).
+//! 3. Noise floor: the iterated clipped mean of `|Z_k|²` outside the DC main lobe (robust to
+//!    the few bins that carry lines) gives the white-noise power per bin and so the noise
+//!    standard deviation per axis `σ̂` (`E|Z_k|² = 2σ²Σw²`).
 //! 4. Cues: the noise-corrected mean radius ratio `ρ` (Rice bias `E[r] ≈ s + σ²/2s`
 //!    inverted); the dominant line of `x` and the dominant line of `Z` (either sign), each
 //!    kept only if its power exceeds `peak_threshold` times the floor and its amplitude
@@ -94,10 +93,17 @@
 //! # Real time
 //!
 //! [`Detector::new`] allocates everything (window, FFT plan, scratch, spectra); `push`,
-//! `decision` and `reset` never allocate. A push costs a few nanoseconds; the push that
-//! completes a hop runs the analysis (one FFT of size `N` plus a few passes over `N` bins).
+//! `flush`, `decision` and `reset` never allocate. An ordinary push costs a few tens of
+//! nanoseconds. To bound the worst case, an analysis is split over two pushes: the hop push
+//! copies the window and runs the FFT; the next push evaluates the spectra, the cues and the
+//! decision before taking its own sample, and returns true. The decision therefore appears one
+//! sample after the hop; [`Detector::flush`] completes a pending analysis at the end of a
+//! record. The window statistics are O(1) running sums, re-anchored every `window_len`
+//! samples by sums accumulated afresh, so rounding never accumulates.
+//!
 //! `Clone` is a complete snapshot; serialisation (serde) carries the settings and the state and
-//! rebuilds the FFT plan and work buffers when deserialised.
+//! rebuilds the FFT plan and work buffers when deserialised (a pending FFT is recomputed from
+//! the unchanged window, so a restored detector continues bit-identically).
 #![forbid(unsafe_code)]
 
 mod detector;

@@ -24,6 +24,7 @@ fn pushing_100k_samples_allocates_nothing() {
             std::hint::black_box(det.decision());
         }
         det.push(f64::NAN, 0.0);
+        det.flush();
         det.reset();
         for (&x, &y) in sig.x.iter().zip(&sig.y).take(5000) {
             det.push(x, y);

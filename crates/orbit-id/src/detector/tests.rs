@@ -218,7 +218,9 @@ fn fft_path_matches_a_naive_dft() {
         ys.push(y);
         det.push(x, y);
     }
-    // The last analysis saw the final 100 samples.
+    // The last push started an analysis of the final 100 samples; flush completes it.
+    assert!(det.state.pending);
+    assert!(det.flush());
     let wx = &xs[xs.len() - 100..];
     let wy = &ys[ys.len() - 100..];
     let mx = wx.iter().sum::<f64>() / 100.0;
@@ -267,9 +269,14 @@ fn dirty_scratch_and_work_buffers_do_not_change_results() {
         assert_eq!(a, b);
         assert_eq!(clean.decision(), dirty.decision());
         // Fill every work buffer with garbage between samples.
+        // The FFT buffer carries a pending analysis to the next push; otherwise it is scratch.
+        let pending = dirty.state.pending;
         let e = &mut dirty.engine;
-        for z in e.scratch.iter_mut().chain(e.buf.iter_mut()) {
+        for z in e.scratch.iter_mut() {
             *z = Complex64::new(rng.gaussian() * 1e9, f64::NAN);
+        }
+        if !pending {
+            e.buf.fill(Complex64::new(f64::NAN, 1e300));
         }
         e.pz.fill(f64::INFINITY);
         e.px.fill(-1.0);
@@ -306,6 +313,44 @@ fn serde_round_trip_continues_bit_identically() {
         }
     }
     assert_eq!(from_json.state(), det.state());
+}
+
+#[test]
+fn snapshots_between_the_two_halves_of_an_analysis_continue_bit_identically() {
+    let s = settings();
+    let mut sig = synth::pendulum(C, FS, 0.5, 0.4, s.pendulum_frequency);
+    synth::add_noise_snr(&mut sig, 15.0, 8);
+    let mut det = Detector::new(s).unwrap();
+    let mut snaps = 0;
+    for i in 0..sig.len() {
+        det.push(sig.x[i], sig.y[i]);
+        if det.state.pending {
+            let bytes = postcard::to_stdvec(&det).unwrap();
+            let mut back: Detector = postcard::from_bytes(&bytes).unwrap();
+            let mut orig = det.clone();
+            for j in i + 1..(i + 400).min(sig.len()) {
+                assert_eq!(orig.push(sig.x[j], sig.y[j]), back.push(sig.x[j], sig.y[j]));
+                assert_eq!(orig.decision(), back.decision());
+            }
+            assert_eq!(orig.state(), back.state());
+            snaps += 1;
+        }
+    }
+    assert!(snaps > 5);
+}
+
+#[test]
+fn flush_completes_the_last_analysis() {
+    let s = settings();
+    let sig = synth::full_rub(C, FS, 1.0, -700.0, 1.0);
+    let mut det = Detector::new(s.clone()).unwrap();
+    for i in 0..s.window_len {
+        assert!(!det.push(sig.x[i], sig.y[i]));
+    }
+    assert!(!det.decision().ready);
+    assert!(det.flush());
+    assert!(det.decision().ready && det.decision().analyses == 1);
+    assert!(!det.flush());
 }
 
 #[test]

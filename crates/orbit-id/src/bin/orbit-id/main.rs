@@ -188,6 +188,11 @@ fn run(a: &Args) -> Result<(), String> {
             rows.push(Row::new(table.t[i], det.decision()));
         }
     }
+    if let Some(&t_end) = table.t.last()
+        && det.flush()
+    {
+        rows.push(Row::new(t_end, det.decision()));
+    }
     let summary = summarise(&table, &rows, rate, source, &sampling, notes);
 
     let mut out = String::new();

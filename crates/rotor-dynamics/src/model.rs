@@ -165,13 +165,23 @@ pub(crate) struct Model {
     pub growth_i: f64,
 }
 
+/// `tanh`, returning ±1 exactly where it is 1 to double precision (|x| > 19.1).
+#[inline]
+fn fast_tanh(x: f64) -> f64 {
+    if x.abs() > 19.1 { x.signum() } else { x.tanh() }
+}
+
 /// Exit velocity of the non-dimensional Hunt–Crossley impact `u'' = −u^n (1 + ζ u')`,
 /// `u(0) = 0`, `u'(0) = 1` (RK4; returns 0 if the contact never opens).
 fn hc_restitution(zeta: f64, n: f64) -> f64 {
-    let f = |u: f64, v: f64| -> f64 { -(u.max(0.0)).powf(n) * (1.0 + zeta * v).max(0.0) };
-    let h = 2e-3;
+    let pow = |u: f64| -> f64 {
+        let u = u.max(0.0);
+        if n == 1.5 { u * u.sqrt() } else { u.powf(n) }
+    };
+    let f = |u: f64, v: f64| -> f64 { -pow(u) * (1.0 + zeta * v).max(0.0) };
+    let h = 5e-3;
     let (mut u, mut v) = (0.0f64, 1.0f64);
-    for _ in 0..20_000 {
+    for _ in 0..40_000 {
         let k1u = v;
         let k1v = f(u, v);
         let k2u = v + 0.5 * h * k1v;
@@ -202,7 +212,7 @@ pub fn calibrate_damping(c_r: f64, n: f64) -> f64 {
     while hc_restitution(hi, n) > c_r && hi < 1e3 {
         hi *= 2.0;
     }
-    for _ in 0..40 {
+    for _ in 0..34 {
         let mid = 0.5 * (lo + hi);
         if hc_restitution(mid, n) > c_r {
             lo = mid;
@@ -323,7 +333,7 @@ impl Model {
         let vx = y[IVX] - y[IVXH];
         let vy = y[IVY] - y[IVYH];
         let c_eff = self.effective_clearance(y);
-        let dist = rx.hypot(ry);
+        let dist = (rx * rx + ry * ry).sqrt();
         let mut cs = ContactState {
             effective_clearance: c_eff,
             distance: dist,
@@ -354,14 +364,14 @@ impl Model {
                 let fnorm =
                     (elastic * (1.0 + self.damping_factor * cs.normal_velocity / v_ref)).max(0.0);
                 let mu = self.friction_coefficient(slip, y[ITI]);
-                let ft = mu * fnorm * (slip / self.v0).tanh();
+                let ft = mu * fnorm * fast_tanh(slip / self.v0);
                 cs.normal_force = fnorm;
                 cs.friction_force = ft;
                 cs.friction_power = (ft * slip).abs();
             }
             if !d.race_locked {
                 cs.race_drag = self.cd * y[IWI]
-                    + self.mub_half_dm * cs.normal_force * (y[IWI] * ri / self.v0).tanh();
+                    + self.mub_half_dm * cs.normal_force * fast_tanh(y[IWI] * ri / self.v0);
             }
         }
         cs

@@ -76,7 +76,7 @@ pub(crate) fn dopri_step(model: &Model, d: &Discrete, y: &State, k1: &State, h: 
     }
 }
 
-/// Per-component absolute tolerances derived from `abs_tol` [m]:
+/// Per-component absolute tolerances derived from `abs_tol` \[m\]:
 /// displacements `abs_tol`; velocities `abs_tol · ω_c` (ω_c the contact natural frequency);
 /// rotor angle `abs_tol / r`; spin speeds `abs_tol · ω_c / r`; temperatures 1e-6 K per nm of
 /// `abs_tol` (1e-3 K at the default).

@@ -30,6 +30,30 @@
 //!
 //! Both are in the ranges the reference gives and keep a 1 s drop of the reference machine
 //! at a few thousand steps per simulated second.
+//!
+//! # Reference machine (the defaults)
+//!
+//! A laboratory-scale horizontal AMB rotor: 10 kg, `J_c` = 0.02 kg·m², journal radius
+//! 25 mm, radial clearance 0.25 mm, dropped from the centre at 200 Hz (12 000 r/min) with
+//! 1 µm unbalance; ball-bearing TDB (Hertz `K` = 2e10 N/m^1.5, restitution 0.5,
+//! μ = 0.1, light free inner race `J_i` = 2e-5 kg·m²) on a 2 kg cartridge with a
+//! 1e8 N/m, 2e3 N·s/m support. It resembles the laboratory touchdown test rigs built as
+//! scaled stand-ins for machines such as the HTR-10 helium blower (≈ 240 kg, 5400 r/min);
+//! dropped, it settles into pendulum vibration at ≈ 31 Hz (`sqrt(g/c)`).
+//!
+//! # Notes for the FMU wrapper
+//!
+//! - [`Plant::new`] validates and calibrates the contact damping (≈ 1 ms); call it at
+//!   instantiation / exit of initialisation, not per step. All [`PlantParams`] are fixed for
+//!   the life of a plant: to change one, build a new plant (a seize *time* is a parameter,
+//!   so seizing mid-run needs no change). The only inputs are the AMB forces,
+//!   [`Plant::set_amb_force`], which may change at any communication point.
+//! - [`Plant::advance_to`] hits `t_end` exactly, allocates nothing and may take any
+//!   communication step (it sub-steps internally). A repeated `t_end` is a no-op.
+//! - `Clone` is a complete snapshot (FMU state get/set); `Serialize`/`Deserialize` give the
+//!   serialised FMU state (use a format that round-trips `f64` exactly, e.g. postcard, or
+//!   serde_json with `float_roundtrip`).
+//! - `orbit_truth.code()` is the integer FMU output; `in_contact` is a Boolean output.
 #![forbid(unsafe_code)]
 
 mod integrator;

@@ -87,11 +87,11 @@ pub const MIN_CLEARANCE_FRACTION: f64 = 0.05;
 /// Discrete inputs and memory the right-hand side depends on (constant over a step).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Discrete {
-    /// AMB force on the rotor centre [N].
+    /// AMB force on the rotor centre \[N\].
     pub amb_fx: f64,
-    /// AMB force on the rotor centre [N].
+    /// AMB force on the rotor centre \[N\].
     pub amb_fy: f64,
-    /// Hunt–Crossley reference impact velocity δ̇₀ [m/s].
+    /// Hunt–Crossley reference impact velocity δ̇₀ \[m/s\].
     pub impact_velocity: f64,
     /// Inner race locked.
     pub race_locked: bool,
@@ -101,28 +101,28 @@ pub(crate) struct Discrete {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct ContactState {
     pub in_contact: bool,
-    /// Penetration δ [m] (negative: gap).
+    /// Penetration δ \[m\] (negative: gap).
     pub penetration: f64,
-    /// Normal approach velocity δ̇ [m/s].
+    /// Normal approach velocity δ̇ \[m/s\].
     pub normal_velocity: f64,
     /// Unit normal `(cos α, sin α)` from the race centre to the rotor centre
     /// (`(1, 0)` when the centres coincide).
     pub nx: f64,
     pub ny: f64,
-    /// Rotor centre relative to the race centre [m].
+    /// Rotor centre relative to the race centre \[m\].
     pub rx: f64,
     pub ry: f64,
-    /// Distance rotor centre – race centre [m].
+    /// Distance rotor centre – race centre \[m\].
     pub distance: f64,
     pub normal_force: f64,
     pub friction_force: f64,
     pub slip_velocity: f64,
     pub effective_clearance: f64,
-    /// Rate of the contact angle dα/dt [rad/s] (from the relative motion; 0 at the centre).
+    /// Rate of the contact angle dα/dt \[rad/s\] (from the relative motion; 0 at the centre).
     pub angle_rate: f64,
-    /// Race drag torque [N·m].
+    /// Race drag torque \[N·m\].
     pub race_drag: f64,
-    /// Frictional power [W].
+    /// Frictional power \[W\].
     pub friction_power: f64,
 }
 
@@ -224,7 +224,7 @@ pub fn calibrate_damping(c_r: f64, n: f64) -> f64 {
 }
 
 impl ContactState {
-    /// Contact angle α = atan2(y, x) of the rotor centre relative to the race centre [rad].
+    /// Contact angle α = atan2(y, x) of the rotor centre relative to the race centre \[rad\].
     #[inline]
     pub fn angle(&self) -> f64 {
         self.ry.atan2(self.rx)
@@ -270,7 +270,7 @@ impl Model {
         }
     }
 
-    /// Tangent stiffness of contact and support in series at the rotor weight [N/m]
+    /// Tangent stiffness of contact and support in series at the rotor weight \[N/m\]
     /// (`m g`, or 1 % of `K c^n` without gravity), the stiffness whip locks onto.
     pub fn series_stiffness(&self) -> f64 {
         let load = (self.m * self.g).max(1e-2 * self.k * self.c.powf(self.n_exp));
@@ -283,12 +283,12 @@ impl Model {
         }
     }
 
-    /// Natural angular frequency of the rotor on the loaded contact [rad/s].
+    /// Natural angular frequency of the rotor on the loaded contact \[rad/s\].
     pub fn contact_frequency(&self) -> f64 {
         (self.series_stiffness() / self.m).sqrt()
     }
 
-    /// Effective clearance after thermal growth [m].
+    /// Effective clearance after thermal growth \[m\].
     #[inline]
     pub fn effective_clearance(&self, y: &State) -> f64 {
         if self.thermal_growth {
@@ -301,7 +301,7 @@ impl Model {
         }
     }
 
-    /// Friction coefficient at slip speed `v` [m/s] and race temperature [K].
+    /// Friction coefficient at slip speed `v` \[m/s\] and race temperature \[K\].
     #[inline]
     fn friction_coefficient(&self, v: f64, t_race: f64) -> f64 {
         let mut mu = self.mu;
@@ -457,7 +457,7 @@ impl Model {
     }
 
     /// Mechanical energy: rotor kinetic + gravity potential, housing kinetic + support
-    /// spring, race kinetic, contact spring (elastic part) [J].
+    /// spring, race kinetic, contact spring (elastic part) \[J\].
     pub fn mechanical_energy(&self, y: &State, d: &Discrete) -> f64 {
         let (st, ct) = y[ITH].sin_cos();
         let w = y[IW];

@@ -21,91 +21,91 @@ use serde::{Deserialize, Serialize};
 #[serde(default, deny_unknown_fields)]
 pub struct PlantParams {
     // ---------------------------------------------------------------- rotor
-    /// Rotor mass `m_r` [kg], range (0.01, 1e5]. Default 10.
+    /// Rotor mass `m_r` \[kg\], range (0.01, 1e5]. Default 10.
     pub rotor_mass: f64,
-    /// Polar moment of inertia about the centre of mass `J_c` [kg·m²], range (0, 1e4].
+    /// Polar moment of inertia about the centre of mass `J_c` \[kg·m²\], range (0, 1e4].
     /// Default 0.02 (shaft with a small disc).
     pub rotor_polar_inertia: f64,
-    /// Journal (rotor sleeve) radius `r` at the TDB [m], range [1e-3, 1]. Default 0.025.
+    /// Journal (rotor sleeve) radius `r` at the TDB \[m\], range [1e-3, 1]. Default 0.025.
     pub journal_radius: f64,
     /// Radial clearance `c` between journal and TDB inner race bore at ambient temperature
-    /// [m], range [1e-5, 5e-3]. Default 2.5e-4. The OrbitIdentifier gets its own copy.
+    /// \[m\], range [1e-5, 5e-3]. Default 2.5e-4. The OrbitIdentifier gets its own copy.
     pub clearance: f64,
-    /// Mass unbalance eccentricity `e` (centre of mass from geometric centre) [m],
+    /// Mass unbalance eccentricity `e` (centre of mass from geometric centre) \[m\],
     /// range [0, 1e-3]. Default 1e-6 (balance grade ≈ G1 at 200 Hz: a precision-balanced
     /// laboratory rotor).
     pub unbalance: f64,
-    /// Gravitational acceleration `g`, acting in −y [m/s²], range [0, 100]. Default 9.81.
+    /// Gravitational acceleration `g`, acting in −y \[m/s²\], range [0, 100]. Default 9.81.
     pub gravity: f64,
-    /// Spin speed at t = 0 [rad/s], range [0, 1e5]. Default 1256.637 (200 Hz).
+    /// Spin speed at t = 0 \[rad/s\], range [0, 1e5]. Default 1256.637 (200 Hz).
     pub initial_speed: f64,
     /// `false`: the rotor coasts down (spin is a free degree of freedom, slowed by friction
     /// and windage). `true`: a drive holds the spin at `initial_speed` (θ̈ = 0, the drive
     /// supplies whatever torque that takes). Default false.
     pub constant_speed: bool,
-    /// Viscous windage/drag torque coefficient on the rotor spin [N·m·s], range [0, 10].
+    /// Viscous windage/drag torque coefficient on the rotor spin \[N·m·s\], range [0, 10].
     /// Default 1e-5.
     pub rotor_drag_coefficient: f64,
-    /// Rotor angle θ_r at t = 0 (direction of the unbalance from +x) [rad], range [−1e3, 1e3].
+    /// Rotor angle θ_r at t = 0 (direction of the unbalance from +x) \[rad\], range [−1e3, 1e3].
     /// Default 0.
     pub initial_rotor_angle: f64,
-    /// Rotor centre x at t = 0, relative to the TDB centre [m], |(x, y)| < clearance.
+    /// Rotor centre x at t = 0, relative to the TDB centre \[m\], |(x, y)| < clearance.
     /// Default 0 (centred by the AMB just before it fails).
     pub initial_x: f64,
-    /// Rotor centre y (vertical, up) at t = 0 [m]. Default 0.
+    /// Rotor centre y (vertical, up) at t = 0 \[m\]. Default 0.
     pub initial_y: f64,
-    /// Rotor centre x velocity at t = 0 [m/s], range [−10, 10]. Default 0.
+    /// Rotor centre x velocity at t = 0 \[m/s\], range [−10, 10]. Default 0.
     pub initial_vx: f64,
-    /// Rotor centre y velocity at t = 0 [m/s], range [−10, 10]. Default 0.
+    /// Rotor centre y velocity at t = 0 \[m/s\], range [−10, 10]. Default 0.
     pub initial_vy: f64,
 
     // ---------------------------------------------------------------- contact
-    /// Hertz contact stiffness `K` of the journal–race contact, `F = K δ^n` [N/m^n],
+    /// Hertz contact stiffness `K` of the journal–race contact, `F = K δ^n` \[N/m^n\],
     /// range [1e4, 1e14]. Default 2e10 (ball-bearing TDB: ≈ 5e7 N/m tangent stiffness at
     /// the rotor weight).
     pub contact_stiffness: f64,
-    /// Hertz exponent `n` [-], range [1, 2]. 1.5 for a ball bearing (default), ≈ 10/9 roller.
+    /// Hertz exponent `n` \[-\], range [1, 2]. 1.5 for a ball bearing (default), ≈ 10/9 roller.
     pub contact_exponent: f64,
     /// Coefficient of restitution `c_r` of the Hunt–Crossley hysteretic damping
-    /// [-], range [0.3, 1]. 1 is an elastic contact. Default 0.5.
+    /// \[-\], range [0.3, 1]. 1 is an elastic contact. Default 0.5.
     pub restitution: f64,
-    /// Lower bound on the impact velocity `δ̇₀` used by the Hunt–Crossley law [m/s],
+    /// Lower bound on the impact velocity `δ̇₀` used by the Hunt–Crossley law \[m/s\],
     /// range [1e-5, 10]: keeps grazing and permanent contacts from getting unbounded damping.
     /// Default 0.05 (the free-drop impact speed `sqrt(2 g c)` of the reference machine is 0.07).
     pub min_impact_velocity: f64,
 
     // ---------------------------------------------------------------- friction
-    /// Kinetic (Coulomb) friction coefficient `μ_k` between journal and race [-],
+    /// Kinetic (Coulomb) friction coefficient `μ_k` between journal and race \[-\],
     /// range [0, 2]. Default 0.1.
     pub friction_coefficient: f64,
-    /// Static-to-kinetic friction ratio `μ_s/μ_k` of the Stribeck curve [-], range [1, 5].
+    /// Static-to-kinetic friction ratio `μ_s/μ_k` of the Stribeck curve \[-\], range [1, 5].
     /// Default 1 (plain regularised Coulomb).
     pub stribeck_ratio: f64,
-    /// Stribeck velocity `v_s` [m/s], range [1e-4, 100]. Default 0.1.
+    /// Stribeck velocity `v_s` \[m/s\], range [1e-4, 100]. Default 0.1.
     pub stribeck_velocity: f64,
-    /// Regularisation velocity `v₀` of `tanh(v_slip/v₀)` [m/s], range [1e-5, 1]. Default
+    /// Regularisation velocity `v₀` of `tanh(v_slip/v₀)` \[m/s\], range [1e-5, 1]. Default
     /// 0.05 (0.16 % of the 31 m/s journal surface speed; see the crate docs for why).
     pub friction_regularization_velocity: f64,
     /// Linear temperature dependence of μ: `μ(T) = μ (1 + k (T_race − T_amb))`, clamped to
-    /// ≥ 0 [1/K], range [−0.1, 0.1]. Default 0.
+    /// ≥ 0 \[1/K\], range [−0.1, 0.1]. Default 0.
     pub friction_temperature_coefficient: f64,
 
     // ---------------------------------------------------------------- TDB inner race
     /// Inner race polar moment of inertia `J_i` (race plus the share of balls and cage)
-    /// [kg·m²], range [1e-7, 10]. Default 2e-5.
+    /// \[kg·m²\], range [1e-7, 10]. Default 2e-5.
     pub race_inertia: f64,
-    /// Viscous drag coefficient on the inner race `c_d` [N·m·s], range [0, 1]. Default 2e-6.
+    /// Viscous drag coefficient on the inner race `c_d` \[N·m·s\], range [0, 1]. Default 2e-6.
     pub race_viscous_drag: f64,
-    /// Load-dependent drag coefficient `μ_b` of the rolling elements [-], range [0, 0.1]:
+    /// Load-dependent drag coefficient `μ_b` of the rolling elements \[-\], range [0, 0.1]:
     /// drag torque `μ_b F_n d_m/2`. Default 0.002.
     pub race_load_drag_coefficient: f64,
-    /// Pitch diameter `d_m` of the TDB rolling elements [m], range [1e-3, 2]. Default 0.038.
+    /// Pitch diameter `d_m` of the TDB rolling elements \[m\], range [1e-3, 2]. Default 0.038.
     pub race_pitch_diameter: f64,
-    /// Inner race speed at t = 0 [rad/s], range [−1e5, 1e5]. Default 0 (race at rest).
+    /// Inner race speed at t = 0 \[rad/s\], range [−1e5, 1e5]. Default 0 (race at rest).
     pub initial_race_speed: f64,
     /// `true`: the inner race is seized (locked) from the start. Default false.
     pub race_seized: bool,
-    /// Time at which the inner race seizes and stays locked [s]; negative means never.
+    /// Time at which the inner race seizes and stays locked \[s\]; negative means never.
     /// Default −1.
     pub race_seize_time: f64,
 
@@ -113,82 +113,82 @@ pub struct PlantParams {
     /// `true`: the TDB is held rigidly (no support compliance, the housing DOF are frozen).
     /// Default false.
     pub rigid_support: bool,
-    /// Effective mass of the TDB with its cartridge/housing moving on the support [kg],
+    /// Effective mass of the TDB with its cartridge/housing moving on the support \[kg\],
     /// range [1e-3, 1e5]. Default 2.
     pub tdb_mass: f64,
-    /// Support (housing) stiffness `k_s`, in series with the contact [N/m], range
+    /// Support (housing) stiffness `k_s`, in series with the contact \[N/m\], range
     /// [1e4, 1e10]. Default 1e8.
     pub support_stiffness: f64,
-    /// Support (housing/damper) damping `c_s` [N·s/m], range [0, 1e7]. Default 2e3.
+    /// Support (housing/damper) damping `c_s` \[N·s/m\], range [0, 1e7]. Default 2e3.
     pub support_damping: f64,
 
     // ---------------------------------------------------------------- thermal
-    /// Ambient and housing temperature `T_amb` [K], range [1, 2000]. Default 293.15. It is
+    /// Ambient and housing temperature `T_amb` \[K\], range [1, 2000]. Default 293.15. It is
     /// also the temperature at which `clearance` is given.
     pub ambient_temperature: f64,
-    /// Inner race temperature at t = 0 [K], range [1, 2000]. Default 293.15.
+    /// Inner race temperature at t = 0 \[K\], range [1, 2000]. Default 293.15.
     pub initial_race_temperature: f64,
-    /// Rotor sleeve temperature at t = 0 [K], range [1, 2000]. Default 293.15.
+    /// Rotor sleeve temperature at t = 0 \[K\], range [1, 2000]. Default 293.15.
     pub initial_rotor_temperature: f64,
-    /// Heat capacity of the inner race node `C_i` [J/K], range (0, 1e7]. Default 25
+    /// Heat capacity of the inner race node `C_i` \[J/K\], range (0, 1e7]. Default 25
     /// (≈ 55 g of bearing steel).
     pub race_heat_capacity: f64,
-    /// Heat capacity of the rotor sleeve node `C_r` [J/K], range (0, 1e7]. Default 150.
+    /// Heat capacity of the rotor sleeve node `C_r` \[J/K\], range (0, 1e7]. Default 150.
     pub rotor_heat_capacity: f64,
     /// Share `β` of the frictional heat that flows into the race (the rest into the rotor
-    /// sleeve) [-], range [0, 1]. Default 0.5 (steel on steel, equal effusivities).
+    /// sleeve) \[-\], range [0, 1]. Default 0.5 (steel on steel, equal effusivities).
     pub heat_partition: f64,
-    /// Conductance from the race to the housing (held at `T_amb`) [W/K], range [0, 1e5].
+    /// Conductance from the race to the housing (held at `T_amb`) \[W/K\], range [0, 1e5].
     /// Default 1.
     pub race_housing_conductance: f64,
-    /// Convective conductance `hA` from the race to ambient [W/K], range [0, 1e5].
+    /// Convective conductance `hA` from the race to ambient \[W/K\], range [0, 1e5].
     /// Default 0.05.
     pub race_convection_conductance: f64,
     /// Convective (plus shaft conduction) conductance from the rotor sleeve to ambient
-    /// [W/K], range [0, 1e5]. Default 0.5.
+    /// \[W/K\], range [0, 1e5]. Default 0.5.
     pub rotor_convection_conductance: f64,
     /// `true`: thermal growth of race and rotor shrinks the clearance. Default true.
     pub thermal_growth: bool,
-    /// Linear expansion coefficient of the race [1/K], range [0, 1e-4]. Default 1.2e-5.
+    /// Linear expansion coefficient of the race \[1/K\], range [0, 1e-4]. Default 1.2e-5.
     pub race_expansion_coefficient: f64,
-    /// Linear expansion coefficient of the rotor sleeve [1/K], range [0, 1e-4].
+    /// Linear expansion coefficient of the rotor sleeve \[1/K\], range [0, 1e-4].
     /// Default 1.2e-5.
     pub rotor_expansion_coefficient: f64,
-    /// Radial wall thickness of the inner race [m], range [0, 0.5]: a constrained hot race
+    /// Radial wall thickness of the inner race \[m\], range [0, 0.5]: a constrained hot race
     /// grows inward by `α_i w_i ΔT_i`. Default 0.005.
     pub race_wall_thickness: f64,
 
     // ---------------------------------------------------------------- integrator
-    /// Relative tolerance of the Dormand–Prince 5(4) error control [-], range [1e-12, 1e-2].
+    /// Relative tolerance of the Dormand–Prince 5(4) error control \[-\], range [1e-12, 1e-2].
     /// Default 1e-5.
     pub rel_tol: f64,
-    /// Absolute tolerance on displacements [m], range [1e-15, 1e-5]; velocities, angles and
+    /// Absolute tolerance on displacements \[m\], range [1e-15, 1e-5]; velocities, angles and
     /// temperatures get tolerances scaled from it (see the integrator docs). Default 1e-8 (4e-5 of the clearance).
     pub abs_tol: f64,
-    /// Largest integrator step [s], range [1e-7, 0.1]. Default 1e-3.
+    /// Largest integrator step \[s\], range [1e-7, 0.1]. Default 1e-3.
     pub max_step: f64,
-    /// Smallest integrator step before `advance_to` fails [s], range [1e-16, 1e-6].
+    /// Smallest integrator step before `advance_to` fails \[s\], range [1e-16, 1e-6].
     /// Default 1e-12.
     pub min_step: f64,
-    /// Most integrator steps (accepted plus rejected) in one `advance_to` call [-],
+    /// Most integrator steps (accepted plus rejected) in one `advance_to` call \[-\],
     /// range [1, 2^31). Default 50 000 000.
     pub max_steps: u32,
 
     // ---------------------------------------------------------------- orbit truth
-    /// Length of the trailing window over which `orbit_truth` is decided [s],
+    /// Length of the trailing window over which `orbit_truth` is decided \[s\],
     /// range [1e-3, 10]. Default 0.1.
     pub truth_window: f64,
     /// Contact duty (fraction of the window in contact) at and above which the contact
     /// counts as permanent (pendulum or full rub); below it, with some contact, the response
-    /// is rub and bouncing [-], range (0, 1]. Default 0.9.
+    /// is rub and bouncing \[-\], range (0, 1]. Default 0.9.
     pub truth_duty_threshold: f64,
     /// Span of the unwrapped contact angle within the window, in turns, at and above which a
-    /// permanent contact is full rub rather than pendulum vibration [-], range (0, 100].
+    /// permanent contact is full rub rather than pendulum vibration \[-\], range (0, 100].
     /// Default 1.
     pub truth_whirl_turns: f64,
 
     // ---------------------------------------------------------------- sensor
-    /// Standard deviation of the Gaussian noise added to the `x`, `y` outputs [m],
+    /// Standard deviation of the Gaussian noise added to the `x`, `y` outputs \[m\],
     /// range [0, 1e-2]. Default 0 (no noise).
     pub sensor_noise_std: f64,
     /// Seed of the deterministic noise generator; same seed, same noise. Any value.

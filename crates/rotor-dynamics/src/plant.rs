@@ -32,56 +32,56 @@ use crate::truth::{TruthWindow, WindowStats};
 /// Everything the plant reports at the current time. A pure read of the state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outputs {
-    /// Sensor x [m]: rotor (journal) centre in the machine frame, origin at the nominal TDB
+    /// Sensor x \[m\]: rotor (journal) centre in the machine frame, origin at the nominal TDB
     /// centre, plus the optional Gaussian sensor noise.
     pub x: f64,
-    /// Sensor y (vertical, up) [m], as `x`.
+    /// Sensor y (vertical, up) \[m\], as `x`.
     pub y: f64,
-    /// Noise-free x [m].
+    /// Noise-free x \[m\].
     pub x_true: f64,
-    /// Noise-free y [m].
+    /// Noise-free y \[m\].
     pub y_true: f64,
-    /// Rotor centre velocity x [m/s].
+    /// Rotor centre velocity x \[m/s\].
     pub vx: f64,
-    /// Rotor centre velocity y [m/s].
+    /// Rotor centre velocity y \[m/s\].
     pub vy: f64,
-    /// Rotor spin speed [rad/s].
+    /// Rotor spin speed \[rad/s\].
     pub speed: f64,
-    /// Rotor angle θ_r (direction of the unbalance) [rad].
+    /// Rotor angle θ_r (direction of the unbalance) \[rad\].
     pub rotor_angle: f64,
-    /// TDB inner race speed [rad/s].
+    /// TDB inner race speed \[rad/s\].
     pub inner_race_speed: f64,
-    /// Normal contact force [N], ≥ 0.
+    /// Normal contact force \[N\], ≥ 0.
     pub contact_force: f64,
-    /// Friction force [N], signed like the slip velocity.
+    /// Friction force \[N\], signed like the slip velocity.
     pub friction_force: f64,
-    /// Slip velocity at the contact [m/s].
+    /// Slip velocity at the contact \[m/s\].
     pub slip_velocity: f64,
-    /// Contact angle `atan2(y, x)` of the rotor centre relative to the race centre [rad].
+    /// Contact angle `atan2(y, x)` of the rotor centre relative to the race centre \[rad\].
     pub contact_angle: f64,
-    /// Inner race temperature [K].
+    /// Inner race temperature \[K\].
     pub tdb_temperature: f64,
-    /// Rotor sleeve temperature [K].
+    /// Rotor sleeve temperature \[K\].
     pub rotor_temperature: f64,
-    /// Clearance after thermal growth [m].
+    /// Clearance after thermal growth \[m\].
     pub effective_clearance: f64,
     /// Rotor touching the race.
     pub in_contact: bool,
     /// Orbit response from the plant's own contact physics over the trailing window.
     pub orbit_truth: OrbitClass,
-    /// TDB (housing) displacement x on its support [m].
+    /// TDB (housing) displacement x on its support \[m\].
     pub tdb_x: f64,
-    /// TDB (housing) displacement y on its support [m].
+    /// TDB (housing) displacement y on its support \[m\].
     pub tdb_y: f64,
-    /// Contact penetration δ [m] (negative: gap).
+    /// Contact penetration δ \[m\] (negative: gap).
     pub penetration: f64,
-    /// Frictional power [W].
+    /// Frictional power \[W\].
     pub friction_power: f64,
-    /// Contact duty over the truth window [-].
+    /// Contact duty over the truth window \[-\].
     pub contact_duty: f64,
-    /// Span of the unwrapped contact angle over the truth window [rad].
+    /// Span of the unwrapped contact angle over the truth window \[rad\].
     pub contact_angle_span: f64,
-    /// Net contact-angle travel over the truth window [rad] (negative: backward whirl).
+    /// Net contact-angle travel over the truth window \[rad\] (negative: backward whirl).
     pub contact_angle_travel: f64,
 }
 
@@ -161,7 +161,7 @@ struct Settings {
     params: PlantParams,
     model: Model,
     atol: State,
-    /// Largest step allowed across a change of contact state [s].
+    /// Largest step allowed across a change of contact state \[s\].
     h_switch: f64,
 }
 
@@ -174,12 +174,12 @@ struct PlantState {
     /// f(y) at the current state (FSAL), valid if `k1_valid`.
     k1: State,
     k1_valid: bool,
-    /// Proposed next step [s].
+    /// Proposed next step \[s\].
     h: f64,
     /// Error norm of the last accepted step (PI controller memory).
     err_old: f64,
     disc: Discrete,
-    /// Unwrapped contact angle [rad] and the raw angle it was last updated from.
+    /// Unwrapped contact angle \[rad\] and the raw angle it was last updated from.
     unwrapped_angle: f64,
     raw_angle: f64,
     angle_valid: bool,
@@ -283,12 +283,12 @@ impl Plant {
         &self.settings.params
     }
 
-    /// Current time [s].
+    /// Current time \[s\].
     pub fn time(&self) -> f64 {
         self.state.t
     }
 
-    /// Sets the AMB force on the rotor centre [N]; it holds until changed.
+    /// Sets the AMB force on the rotor centre \[N\]; it holds until changed.
     pub fn set_amb_force(&mut self, fx: f64, fy: f64) {
         if fx != self.state.disc.amb_fx || fy != self.state.disc.amb_fy {
             self.state.disc.amb_fx = fx;
@@ -307,7 +307,7 @@ impl Plant {
         self.state.truth.stats()
     }
 
-    /// Mechanical energy [J] (rotor, housing, race, elastic contact and support springs,
+    /// Mechanical energy \[J\] (rotor, housing, race, elastic contact and support springs,
     /// gravity potential of the rotor).
     pub fn mechanical_energy(&self) -> f64 {
         self.settings
@@ -342,8 +342,10 @@ impl Plant {
         self.state.k1_valid = false;
     }
 
-    /// Integrates exactly to `t_end` [s] and draws the sensor noise for the new time.
-    /// Allocates nothing. On error the state stays at the last accepted step.
+    /// Integrates exactly to `t_end` \[s\] and draws the sensor noise for the new time.
+    /// Allocates nothing. `t_end` equal to the current time (or below it by rounding,
+    /// 1e-12 relative) is a no-op. On error the state stays at the last accepted step, which
+    /// may lie before `t_end`.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), PlantError> {
         if !t_end.is_finite() {
             return Err(PlantError::NonFiniteTime { t_end });
@@ -366,11 +368,12 @@ impl Plant {
         }
         if t_end > t0 {
             self.integrate(t_end)?;
+            // One new noise sample per new communication time (none for a repeated time).
+            let (nx, ny) = self.state.rng.normal_pair();
+            let std = self.settings.params.sensor_noise_std;
+            self.state.noise_x = std * nx;
+            self.state.noise_y = std * ny;
         }
-        let (nx, ny) = self.state.rng.normal_pair();
-        let std = self.settings.params.sensor_noise_std;
-        self.state.noise_x = std * nx;
-        self.state.noise_y = std * ny;
         Ok(())
     }
 

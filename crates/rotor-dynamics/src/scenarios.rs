@@ -43,9 +43,9 @@ const FILES: [(&str, &str); 6] = [
 /// A time span in which a response is expected in `orbit_truth`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExpectedSpan {
-    /// Start [s].
+    /// Start \[s\].
     pub from: f64,
-    /// End [s].
+    /// End \[s\].
     pub to: f64,
     /// The response.
     pub response: OrbitClass,
@@ -62,9 +62,9 @@ pub struct Scenario {
     pub purpose: String,
     /// What happens.
     pub description: String,
-    /// Suggested stop time [s].
+    /// Suggested stop time \[s\].
     pub stop_time: f64,
-    /// Clearance the OrbitIdentifier must be given [m].
+    /// Clearance the OrbitIdentifier must be given \[m\].
     pub identifier_clearance: f64,
     /// Expected responses with their spans.
     pub expected: Vec<ExpectedSpan>,

@@ -39,15 +39,15 @@ struct Bin {
 /// Statistics of the trailing window.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WindowStats {
-    /// Time covered by the window [s].
+    /// Time covered by the window \[s\].
     pub time: f64,
-    /// Time in contact within it [s].
+    /// Time in contact within it \[s\].
     pub contact_time: f64,
-    /// Contact duty [-].
+    /// Contact duty \[-\].
     pub duty: f64,
-    /// Span (max − min) of the unwrapped contact angle sampled in contact [rad].
+    /// Span (max − min) of the unwrapped contact angle sampled in contact \[rad\].
     pub angle_span: f64,
-    /// Net travel of the contact angle (last − first sample in contact) [rad]; negative for
+    /// Net travel of the contact angle (last − first sample in contact) \[rad\]; negative for
     /// backward whirl.
     pub angle_travel: f64,
 }

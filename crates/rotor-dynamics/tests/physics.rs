@@ -238,3 +238,24 @@ fn heating_shrinks_the_clearance() {
     assert!(o.rotor_temperature > 293.15);
     assert!(o.effective_clearance < c);
 }
+
+#[test]
+fn constant_speed_drive_holds_the_spin_and_growth_switch_works() {
+    let params = PlantParams {
+        constant_speed: true,
+        race_seized: true,
+        friction_coefficient: 0.2,
+        thermal_growth: false,
+        ..Default::default()
+    };
+    let (w0, c) = (params.initial_speed, params.clearance);
+    let mut p = Plant::new(params).unwrap();
+    p.advance_to(0.2).unwrap();
+    let o = p.outputs();
+    assert_eq!(o.speed, w0);
+    assert!(
+        o.tdb_temperature > 294.0,
+        "sliding contact must heat the race"
+    );
+    assert_eq!(o.effective_clearance, c);
+}

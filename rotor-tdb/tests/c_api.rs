@@ -1,0 +1,235 @@
+//! RotorTdb's exported C API, called in-process through the test harness.
+
+use fmu_export::harness::{Fmu, InstantiateArgs};
+use rotor_tdb::fmi2::API;
+use rotor_tdb::model_description::{GUID, vr};
+
+const OK: i32 = 0;
+const DISCARD: i32 = 2;
+const ERROR: i32 = 3;
+const H: f64 = 1e-4;
+
+fn instance() -> Fmu {
+    Fmu::instantiate(API, "plant", GUID).expect("instantiates")
+}
+
+fn run(f: &Fmu, from: usize, to: usize) {
+    for k in from..to {
+        assert_eq!(f.do_step(k as f64 * H, H), OK, "{:?}", f.last_message());
+    }
+}
+
+#[test]
+fn a_drop_settles_on_the_bearing() {
+    let f = instance();
+    assert_eq!(f.initialize(0.0, Some(1.0), &[]), OK);
+    assert_eq!(f.get_real(&[vr::X, vr::Y]).unwrap(), vec![0.0, 0.0]);
+    run(&f, 0, 3000);
+    let r = f
+        .get_real(&[
+            vr::X,
+            vr::Y,
+            vr::CONTACT_FORCE,
+            vr::SPEED,
+            vr::TDB_TEMPERATURE,
+        ])
+        .unwrap();
+    let radius = r[0].hypot(r[1]);
+    assert!((radius / 2.5e-4 - 1.0).abs() < 0.05, "radius {radius}");
+    assert!(r[1] < 0.0, "at the bottom");
+    assert!(r[2] > 10.0, "carries the weight");
+    assert!(r[3] < 2.0 * std::f64::consts::PI * 200.0, "coasting down");
+    assert!(r[4] > 293.15, "friction heats the race");
+    assert_eq!(f.get_boolean(&[vr::IN_CONTACT]).unwrap(), vec![true]);
+    assert_eq!(f.get_integer(&[vr::ORBIT_TRUTH]).unwrap(), vec![2]);
+}
+
+#[test]
+fn the_amb_input_holds_the_rotor_up() {
+    let f = instance();
+    // 10 kg rotor: an AMB force equal to the weight keeps it levitated.
+    assert_eq!(
+        f.initialize(
+            0.0,
+            None,
+            &[(vr::AMB_FORCE_Y, 10.0 * 9.81), (vr::UNBALANCE, 0.0)]
+        ),
+        OK
+    );
+    run(&f, 0, 1000);
+    let y = f.get_real(&[vr::Y]).unwrap()[0];
+    assert!(y.abs() < 1e-9, "y = {y}");
+    assert_eq!(f.get_boolean(&[vr::IN_CONTACT]).unwrap(), vec![false]);
+    // The AMB fails: force to zero, the rotor falls.
+    assert_eq!(f.set_real(&[vr::AMB_FORCE_Y], &[0.0]), OK);
+    run(&f, 1000, 1050);
+    assert!(f.get_real(&[vr::Y]).unwrap()[0] < -1e-7);
+}
+
+#[test]
+fn sensor_noise_is_deterministic_by_seed() {
+    let trace = |seed: i32| {
+        let f = instance();
+        assert_eq!(f.initialize(0.0, None, &[(vr::SENSOR_NOISE_STD, 1e-6)]), OK);
+        assert_eq!(
+            f.set_integer(&[vr::NOISE_SEED], &[seed]),
+            ERROR,
+            "fixed after initialisation"
+        );
+        let mut v = Vec::new();
+        for k in 0..200 {
+            assert_eq!(f.do_step(k as f64 * H, H), OK);
+            let r = f.get_real(&[vr::X, vr::X_TRUE]).unwrap();
+            v.push(r[0] - r[1]);
+        }
+        v
+    };
+    let seeded = |seed: i32| {
+        let f = instance();
+        assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+        assert_eq!(f.enter_initialization_mode(), OK);
+        assert_eq!(f.set_real(&[vr::SENSOR_NOISE_STD], &[1e-6]), OK);
+        assert_eq!(f.set_integer(&[vr::NOISE_SEED], &[seed]), OK);
+        assert_eq!(f.exit_initialization_mode(), OK);
+        let mut v = Vec::new();
+        for k in 0..200 {
+            assert_eq!(f.do_step(k as f64 * H, H), OK);
+            let r = f.get_real(&[vr::X, vr::X_TRUE]).unwrap();
+            v.push(r[0] - r[1]);
+        }
+        v
+    };
+    let a = trace(1);
+    assert_eq!(seeded(1), a);
+    assert_ne!(seeded(2), a);
+    let std = (a.iter().map(|e| e * e).sum::<f64>() / a.len() as f64).sqrt();
+    assert!((std / 1e-6 - 1.0).abs() < 0.25, "noise std {std}");
+}
+
+#[test]
+fn invalid_parameters_name_the_variable() {
+    let f = instance();
+    assert_eq!(f.set_real(&[vr::ROTOR_MASS], &[-1.0]), ERROR);
+    let m = f.last_message().unwrap();
+    assert!(m.contains("`rotor_mass`") && m.contains("-1"), "{m}");
+    assert_eq!(f.set_real(&[vr::CLEARANCE], &[f64::NAN]), ERROR);
+    // Inside the XML range but inconsistent: the plant's own validation names it.
+    assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+    assert_eq!(f.enter_initialization_mode(), OK);
+    assert_eq!(f.set_real(&[vr::INITIAL_X], &[1.0]), OK);
+    assert_eq!(f.exit_initialization_mode(), ERROR);
+    assert!(
+        f.last_message().unwrap().contains("initial_x"),
+        "{:?}",
+        f.last_message()
+    );
+}
+
+#[test]
+fn an_integration_that_cannot_proceed_terminates() {
+    let f = instance();
+    // A step budget far too small for a contact: the plant must stop, not hang.
+    assert_eq!(f.initialize(0.0, None, &[]), OK);
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+    assert_eq!(f.enter_initialization_mode(), OK);
+    assert_eq!(f.set_integer(&[vr::MAX_STEPS], &[3]), OK);
+    assert_eq!(f.exit_initialization_mode(), OK);
+    let mut status = OK;
+    let mut k = 0;
+    while status == OK && k < 100_000 {
+        status = f.do_step(k as f64 * 1e-2, 1e-2);
+        k += 1;
+    }
+    assert_eq!(status, DISCARD, "{:?}", f.last_message());
+    assert_eq!(f.terminated(), Ok(true));
+    assert_eq!(f.terminate(), OK);
+}
+
+#[test]
+fn fmu_state_round_trip_through_contacts_is_bit_identical() {
+    let f = instance();
+    assert_eq!(f.initialize(0.0, None, &[(vr::SENSOR_NOISE_STD, 1e-6)]), OK);
+    run(&f, 0, 50);
+    let s = f.get_fmu_state(None).unwrap();
+    let bytes = f.serialize_fmu_state(s).unwrap();
+    let outs = [
+        vr::X,
+        vr::Y,
+        vr::INNER_RACE_SPEED,
+        vr::CONTACT_FORCE,
+        vr::TDB_TEMPERATURE,
+    ];
+    let go = |f: &Fmu| {
+        let mut v = Vec::new();
+        for k in 50..1500 {
+            assert_eq!(f.do_step(k as f64 * H, H), OK);
+            v.extend(f.get_real(&outs).unwrap().iter().map(|x| x.to_bits()));
+        }
+        v
+    };
+    let first = go(&f);
+    assert_eq!(f.set_fmu_state(s), OK);
+    assert_eq!(go(&f), first);
+    let g = instance();
+    let d = g.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(g.set_fmu_state(d), OK);
+    assert_eq!(go(&g), first);
+}
+
+#[test]
+fn reset_gives_the_same_run_again() {
+    let f = instance();
+    let go = |f: &Fmu| {
+        assert_eq!(f.initialize(0.0, None, &[]), OK);
+        run(f, 0, 500);
+        let r = f.get_real(&[vr::X, vr::Y]).unwrap();
+        assert_eq!(f.terminate(), OK);
+        assert_eq!(f.reset(), OK);
+        r
+    };
+    assert_eq!(go(&f), go(&f));
+}
+
+#[test]
+fn events_are_logged_when_asked() {
+    let mut a = InstantiateArgs::new("plant", GUID);
+    a.logging_on = true;
+    let f = Fmu::instantiate_with(API, a).unwrap();
+    assert_eq!(f.initialize(0.0, None, &[]), OK);
+    run(&f, 0, 2000);
+    let log = f.log();
+    assert!(
+        log.iter()
+            .any(|r| r.category == "logEvents" && r.message.contains("contact")),
+        "{log:?}"
+    );
+    assert!(
+        log.iter().any(|r| r.message.contains("orbit truth")),
+        "{log:?}"
+    );
+}
+
+#[test]
+fn parallel_instances_match_serial_ones() {
+    let go = |mu: f64| {
+        let f = instance();
+        assert_eq!(
+            f.initialize(0.0, None, &[(vr::FRICTION_COEFFICIENT, mu)]),
+            OK
+        );
+        run(&f, 0, 1000);
+        f.get_real(&[vr::X, vr::Y, vr::INNER_RACE_SPEED]).unwrap()
+    };
+    let mus = [0.05, 0.1, 0.2, 0.3];
+    let serial: Vec<_> = mus.iter().map(|m| go(*m)).collect();
+    let handles: Vec<_> = mus
+        .iter()
+        .map(|m| {
+            let m = *m;
+            std::thread::spawn(move || go(m))
+        })
+        .collect();
+    let parallel: Vec<_> = handles.into_iter().map(|h| h.join().unwrap()).collect();
+    assert_eq!(serial, parallel);
+}

@@ -570,3 +570,51 @@ fn first_non_finite(y: &State) -> Option<(&'static str, f64)> {
         .find(|(_, v)| !v.is_finite())
         .map(|(i, v)| (STATE_NAMES[i], *v))
 }
+
+#[cfg(test)]
+mod stiffness_diagnostic {
+    //! `cargo test --release -p rotor-dynamics --lib stiffness_diagnostic -- --ignored --nocapture`
+    //! prints the largest Jacobian eigenvalues (the explicit-step limit) in whip and pendulum.
+    use super::*;
+    use nalgebra::SMatrix;
+
+    #[test]
+    #[ignore]
+    fn print_jacobian_eigenvalues() {
+        for (name, json, t) in [
+            (
+                "whip",
+                r#"{"race_seized":true,"friction_coefficient":0.4}"#,
+                0.5,
+            ),
+            ("pend", r#"{}"#, 0.5),
+        ] {
+            let params: PlantParams = serde_json::from_str(json).unwrap();
+            let mut p = Plant::new(params).unwrap();
+            p.advance_to(t).unwrap();
+            let m = &p.settings.model;
+            let d = p.state.disc;
+            let y = p.state.y;
+            let f0 = m.rhs(&y, &d);
+            let mut jac = SMatrix::<f64, 13, 13>::zeros();
+            for j in 0..13 {
+                let mut yp = y;
+                let h = 1e-7 * y[j].abs().max(1e-6);
+                yp[j] += h;
+                let f1 = m.rhs(&yp, &d);
+                for i in 0..13 {
+                    jac[(i, j)] = (f1[i] - f0[i]) / h;
+                }
+            }
+            let ev = jac.complex_eigenvalues();
+            let mut v: Vec<_> = ev.iter().map(|z| (z.norm(), z.re, z.im)).collect();
+            v.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap());
+            println!(
+                "{name}: h {:e} stats {:?} eig {:?}",
+                p.state.h,
+                p.state.stats,
+                &v[..5]
+            );
+        }
+    }
+}

@@ -52,6 +52,10 @@ pub struct Decision {
     /// Distance of the orbit centre (window mean of `x + i·y`) from the bore centre divided by
     /// the clearance, 1 (≈ 1 for a pendulum at the bottom, ≈ 0 for a whirl).
     pub centroid_ratio: f64,
+    /// Mean shortfall of the radius below the clearance, `mean(max(0, c − r))/c`, noise
+    /// corrected, 1: 0 in permanent contact, the depth × duration of the flights when
+    /// bouncing.
+    pub shortfall_ratio: f64,
     /// Estimated standard deviation of the white sensor noise per axis, m.
     pub noise_std: f64,
     /// Combined full-rub score of the contact cues in [−1, 1]: > 0 full rub, < 0 pendulum;
@@ -76,6 +80,7 @@ impl Default for Decision {
             whirl_frequency: 0.0,
             horizontal_amplitude_ratio: 0.0,
             centroid_ratio: 0.0,
+            shortfall_ratio: 0.0,
             noise_std: 0.0,
             full_rub_score: 0.0,
             confidence: 0.0,
@@ -85,7 +90,8 @@ impl Default for Decision {
     }
 }
 
-/// Window sums: Σx, Σy, Σx², Σy², Σr (r² = x² + y² needs no sum of its own).
+/// Window sums: Σx, Σy, Σx², Σy², Σr (r² = x² + y² needs no sum of its own), and the sum of
+/// the shortfall of the radius below the clearance, Σ max(0, c − r).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 struct Sums {
     x: f64,
@@ -93,6 +99,7 @@ struct Sums {
     xx: f64,
     yy: f64,
     r: f64,
+    short: f64,
 }
 
 /// Debounce state.
@@ -398,6 +405,7 @@ impl Detector {
         }
         let finished = self.flush();
         let l = self.settings.window_len;
+        let c = self.settings.clearance;
         let st = &mut self.state;
         let h = st.head;
         if st.filled == l {
@@ -406,7 +414,9 @@ impl Detector {
             st.sums.y -= oy;
             st.sums.xx -= ox * ox;
             st.sums.yy -= oy * oy;
-            st.sums.r -= (ox * ox + oy * oy).sqrt();
+            let or = (ox * ox + oy * oy).sqrt();
+            st.sums.r -= or;
+            st.sums.short -= (c - or).max(0.0);
         } else {
             st.filled += 1;
         }
@@ -414,16 +424,19 @@ impl Detector {
         st.ys[h] = y;
         let (x2, y2) = (x * x, y * y);
         let r = (x2 + y2).sqrt();
+        let short = (c - r).max(0.0);
         st.sums.x += x;
         st.sums.y += y;
         st.sums.xx += x2;
         st.sums.yy += y2;
         st.sums.r += r;
+        st.sums.short += short;
         st.fresh.x += x;
         st.fresh.y += y;
         st.fresh.xx += x2;
         st.fresh.yy += y2;
         st.fresh.r += r;
+        st.fresh.short += short;
         st.fresh_count += 1;
         if st.fresh_count == l {
             st.sums = st.fresh;
@@ -578,21 +591,15 @@ impl Detector {
         let rho = radius / c;
         let amp = (2.0 * (var_x - sigma2).max(0.0)).sqrt() / c;
         let centroid = (mx * mx + my * my).sqrt() / c;
+        // Radial noise σ on a point at the wall adds E[(−n)⁺] = σ/√(2π) to the shortfall.
+        let shortfall = (acc.short / lf - sigma2.sqrt() * FRAC_1_SQRT_2PI).max(0.0) / c;
 
         // The paper's rule on the same window.
         let paper = paper_rule(mean_r / c, fx, s);
 
-        // Full identifier.
-        let (raw, conf, score) = if rho < s.no_touchdown_ratio {
-            (
-                OrbitClass::NoTouchdown,
-                margin(s.no_touchdown_ratio - rho),
-                0.0,
-            )
-        } else if rho < s.contact_ratio {
-            let d = (rho - s.no_touchdown_ratio).min(s.contact_ratio - rho);
-            (OrbitClass::RubBouncing, margin(d), 0.0)
-        } else {
+        // Full identifier. The contact cues vote first (they are needed for the whirl
+        // exception of the shortfall test).
+        let score = {
             let mut votes = 0.0;
             let mut count = 0.0;
             if x_line {
@@ -610,21 +617,42 @@ impl Detector {
             votes += ((amp - s.amplitude_split) / SHAPE_VOTE_WIDTH).tanh();
             votes += ((s.centroid_split - centroid) / SHAPE_VOTE_WIDTH).tanh();
             count += 2.0;
-            let score = votes / count;
-            let class = if score > 0.0 {
-                OrbitClass::FullRub
-            } else {
-                OrbitClass::Pendulum
-            };
-            let conf = margin(rho - s.contact_ratio) * (0.5 + 0.5 * score.abs());
-            (class, conf, score)
+            votes / count
+        };
+        let short_d = shortfall_distance(shortfall, s);
+        let (raw, conf, score) = if rho < s.no_touchdown_ratio {
+            (
+                OrbitClass::NoTouchdown,
+                margin(s.no_touchdown_ratio - rho),
+                0.0,
+            )
+        } else if rho < s.contact_ratio {
+            let d = (rho - s.no_touchdown_ratio).min(s.contact_ratio - rho);
+            (OrbitClass::RubBouncing, margin(d), 0.0)
+        } else if score > 0.0 {
+            // A whirl round the bore: the shortfall is not a flight here, the race and its
+            // support orbit with the rotor, and the housing-fixed sensor sees r < c.
+            let conf = margin(rho - s.contact_ratio) * (0.5 + 0.5 * score);
+            (OrbitClass::FullRub, conf, score)
+        } else if short_d > 0.0 {
+            let conf = margin(short_d.min(rho - s.no_touchdown_ratio));
+            (OrbitClass::RubBouncing, conf, score)
+        } else {
+            let d = (rho - s.contact_ratio).min(-short_d);
+            let conf = margin(d) * (0.5 - 0.5 * score);
+            (OrbitClass::Pendulum, conf, score)
         };
 
         // Debounce.
         let d = &mut st.decision;
         let db = &mut st.debounce;
         d.ready = true;
-        d.class = db.update(d.class, raw, s.hysteresis);
+        // The first analysis sets the class: there is no established class to protect yet.
+        d.class = if d.analyses == 0 {
+            raw
+        } else {
+            db.update(d.class, raw, s.hysteresis)
+        };
         d.raw_class = raw;
         d.paper_class = paper;
         d.mean_radius_ratio = rho;
@@ -632,6 +660,7 @@ impl Detector {
         d.whirl_frequency = if whirl { fz } else { 0.0 };
         d.horizontal_amplitude_ratio = amp;
         d.centroid_ratio = centroid;
+        d.shortfall_ratio = shortfall;
         d.noise_std = sigma2.sqrt();
         d.full_rub_score = score;
         d.confidence = if raw == d.class { conf } else { 1.0 - conf }.clamp(0.0, 1.0);
@@ -645,6 +674,15 @@ fn copy_tapered(xs: &[f64], ys: &[f64], taper: &[f64], out: &mut [Complex64], mx
     for (((&x, &y), &w), b) in xs.iter().zip(ys).zip(taper).zip(out.iter_mut()) {
         *b = Complex64::new((x - mx) * w, (y - my) * w);
     }
+}
+
+/// `1/√(2π)`.
+const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
+
+/// Signed distance of the shortfall above its threshold, scaled to the width of the radius
+/// margin (the shortfall threshold is half as wide): > 0 bouncing.
+fn shortfall_distance(shortfall: f64, s: &Settings) -> f64 {
+    (shortfall - s.shortfall_ratio) * (RADIUS_MARGIN_WIDTH / (0.5 * s.shortfall_ratio))
 }
 
 /// Confidence of a threshold decision taken at distance `d ≥ 0` from the threshold: 0.5 at
@@ -680,13 +718,13 @@ fn parabolic(left: f64, mid: f64, right: f64) -> f64 {
 /// estimate is an iterated clipped mean: keep the bins below `T·μ` (T = 4), whose mean is
 /// `κ·μ` with `κ = (1 − (1 + T)e^−T)/(1 − e^−T)`, divide by κ, repeat until it settles
 /// (≤ 3 passes). It starts from the smallest of 8 block means (a block without lines is
-/// already close). Every fourth bin is used: with a taper and zero padding neighbouring bins
-/// are correlated anyway; 512 of the 2048 bins at the defaults estimate the floor within
-/// about 5 % (power), i.e. the noise standard deviation within about 2.5 %.
+/// already close). Every second bin is used: with a taper and zero padding neighbouring bins
+/// are correlated anyway; the ≈ 500 used of the 1024 bins at the defaults estimate the floor
+/// within about 5 % (power), i.e. the noise standard deviation within about 2.5 %.
 pub(crate) fn noise_floor(p: &[f64]) -> f64 {
     const T: f64 = 4.0;
     const BLOCKS: usize = 8;
-    const STRIDE: usize = 4;
+    const STRIDE: usize = 2;
     let kappa = (1.0 - (1.0 + T) * (-T).exp()) / (1.0 - (-T).exp());
     let len = p.len().div_ceil(STRIDE);
     if len == 0 {

@@ -32,12 +32,16 @@
 //!    kept only if its power exceeds `peak_threshold` times the floor and its amplitude
 //!    `min_line_amplitude`; the direction of the `Z` line (a whirl when the power at `+f`
 //!    and `−f` differ by more than a factor 2); the horizontal amplitude ratio
-//!    `A_h = sqrt(2(var x − σ̂²))/c`; and the orbit-centre ratio `|mean z|/c`.
+//!    `A_h = sqrt(2(var x − σ̂²))/c`; the orbit-centre ratio `|mean z|/c`; and the mean
+//!    shortfall of the radius below the clearance `mean(max(0, c − r))/c` (less the
+//!    `σ̂/√(2π)` that noise adds at the wall).
 //!
 //! # Decision rule
 //!
-//! Step 1 (the paper's, on the noise-corrected mean): `ρ < no_touchdown_ratio` → no touchdown
-//! (0); `ρ < contact_ratio` → combined rub and bouncing (1); otherwise the rotor is in
+//! Step 1 (the paper's, on the noise-corrected mean, plus the shortfall): `ρ <
+//! no_touchdown_ratio` → no touchdown (0); `ρ < contact_ratio` or shortfall above
+//! `shortfall_ratio` → combined rub and bouncing (1) — the shortfall catches bouncing on a soft
+//! support, where impacts push `r` above `c` and keep the mean near `c`; otherwise the rotor is in
 //! permanent contact and step 2 separates pendulum (2) from full rub (3) by a vote of up to
 //! four cues, each in [−1, 1] (positive: full rub), averaged with equal weights:
 //!
@@ -60,29 +64,33 @@
 //!
 //! Debounce: the reported class changes only when a new class wins `hysteresis` consecutive
 //! analyses (the first class too, starting from "no touchdown"). Latency from a change to the
-//! report: about `window_len + (hysteresis − 1)·hop` samples (1.5 windows at the defaults).
+//! report: about `window_len + (hysteresis − 1)·hop` samples (7/6 of a window at the defaults).
 //!
 //! # Defaults and their derivation
 //!
 //! [`Settings::derived`] takes the clearance `c` and the sample rate `f_s`:
 //!
 //! * `pendulum_frequency` `f_p = sqrt(g/c)/2π` (31.5 Hz at c = 0.25 mm);
-//! * `window_len = ceil(4 f_s/f_p)`: four pendulum periods, so that the Hann main lobe around
-//!   DC (±2/T_w) ends at `f_p/2`; 1269 samples (127 ms) at 10 kHz and c = 0.25 mm, FFT 2048;
-//! * `hop = window_len/4`: with `hysteresis = 3` the latency is 1.5 windows (target: two);
+//! * `window_len = ceil(3 f_s/f_p)`: three pendulum periods, so that the Hann main lobe around
+//!   DC (±2/T_w) ends at `2f_p/3`, below the lowest pendulum frequency `sqrt(2g/3c)`; 952
+//!   samples (95 ms) at 10 kHz and c = 0.25 mm, FFT 1024;
+//! * `hop = window_len/6`: with `hysteresis = 2` the latency is 7/6 of a window (target: two);
 //! * `no_touchdown_ratio = 0.5`: ISO 14839-2 zone C/D limit of a levitated rotor (half the
 //!   minimum clearance);
-//! * `contact_ratio = 0.96`: in contact `r ≥ c`; 4 % margin = six standard errors of the mean
+//! * `contact_ratio = 0.96`: in contact `r ≥ c`; 4 % margin > five standard errors of the mean
 //!   at SNR 10 dB, and above the bouncing of the reference model (0.79–0.93);
 //! * `split_frequency = 2 f_p`: a whirl that stays in contact round the bore needs
 //!   `c ω² ≥ g`, i.e. `|f| ≥ f_p`, while a pendulum swings at ≤ `f_p`; an octave above
 //!   `f_p` separates them with margin;
-//! * `amplitude_split = sin 45°`: full rub gives `A_h = 1`, a pendulum `sin φ₀`;
+//! * `shortfall_ratio = 0.01`: bouncing means out of contact ≥ 10 % of the time; flights
+//!   averaging 0.1 c deep for 10 % of the time give a mean shortfall of 0.01 c;
+//! * `amplitude_split = sin 60°`: full rub gives `A_h ≥ 1`, a pendulum less than `sin φ₀`
+//!   with φ₀ < 90° (49° in the widest reference scenario);
 //! * `centroid_split = J0(π/2)/2 ≈ 0.236`: the centre of a pendulum arc of amplitude
 //!   φ₀ ≤ 90° lies `c·J0(φ₀) ≥ 0.47 c` below the bore centre, that of a whirl at 0;
 //! * `peak_threshold = ln(N/10⁻³)`: white-noise periodogram bins are exponential, so all `N`
 //!   bins stay below the threshold with probability 1 − 10⁻³;
-//! * `min_line_amplitude = 10⁻³ c`; `hysteresis = 3` (false switch ∝ p³).
+//! * `min_line_amplitude = 10⁻³ c`; `hysteresis = 2` (false switch ∝ p²).
 //!
 //! # Samples that are not numbers
 //!

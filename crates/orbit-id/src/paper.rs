@@ -88,10 +88,10 @@ mod tests {
         let (class, rho, f) = paper_classify_window(&p.x[..l], &p.y[..l], &s);
         assert_eq!(class, OrbitClass::Pendulum);
         assert!((rho - 1.0).abs() < 1e-9);
-        assert!((f - s.pendulum_frequency).abs() < 10e3 / 2048.0);
+        assert!((f - s.pendulum_frequency).abs() < 10e3 / 1024.0);
         let w = crate::synth::full_rub(c, 10e3, 0.2, -700.0, 1.0);
         let (class, _, f) = paper_classify_window(&w.x[..l], &w.y[..l], &s);
         assert_eq!(class, OrbitClass::FullRub);
-        assert!((f - 700.0).abs() < 10e3 / 2048.0);
+        assert!((f - 700.0).abs() < 10e3 / 1024.0);
     }
 }

@@ -12,9 +12,11 @@ pub const STANDARD_GRAVITY: f64 = 9.80665;
 /// Number of pendulum periods the default window covers.
 ///
 /// A Hann window of duration `T_w` has a main lobe of half-width `2/T_w`; the residual of the
-/// removed mean leaks into that lobe. With `T_w = 4/f_p` the lobe ends at `f_p/2`, half the
-/// pendulum frequency, so the pendulum line is clear of it.
-pub const WINDOW_PENDULUM_PERIODS: f64 = 4.0;
+/// removed mean leaks into that lobe and those bins are not searched for lines. With
+/// `T_w = 3/f_p` the lobe ends at `2 f_p/3`, below the lowest pendulum frequency
+/// `sqrt(2g/(3c)) ≈ 0.82 f_p` (a solid rotor rolling in a fixed bush). A longer window would
+/// only add latency: the class can follow a change no faster than about one window.
+pub const WINDOW_PENDULUM_PERIODS: f64 = 3.0;
 
 /// Ratio of the frequency split between pendulum and full rub to the pendulum frequency.
 ///
@@ -81,12 +83,14 @@ pub struct Settings {
     /// (31.5 Hz at c = 0.25 mm). Set it to `sqrt(g/c_eff)/2π` when the support is soft.
     /// Informational: the window length and `split_frequency` are derived from it.
     pub pendulum_frequency: f64,
-    /// Analysis window length `L`, samples. Default `ceil(4·f_s/f_p)` (four pendulum
-    /// periods, at least 32). The FFT size is the next power of two ≥ `L` (zero padded).
+    /// Analysis window length `L`, samples. Default `ceil(3·f_s/f_p)` (three pendulum
+    /// periods, at least 32; 952 samples = 95 ms at 10 kHz and c = 0.25 mm, FFT 1024). The FFT size is the next power of two ≥ `L` (zero padded).
     pub window_len: usize,
-    /// Hop between analyses, samples (1 ≤ hop ≤ window_len). Default `L/4`: with
-    /// `hysteresis = 3` a new class is reported `L + 2·hop = 1.5 L` samples after it starts,
-    /// within the two-window latency target.
+    /// Hop between analyses, samples (1 ≤ hop ≤ window_len). Default `L/6`: with
+    /// `hysteresis = 2` a new class is reported about `L + hop = 7L/6` samples after it
+    /// starts (target: two windows), the timeline has a resolution of `T_w/6` (16 ms at the
+    /// reference), and the analysis cost spread over the hop stays well inside the
+    /// 100 ns/sample budget.
     pub hop: usize,
     /// Taper applied before the FFT. Default Hann.
     pub taper: Taper,
@@ -97,17 +101,26 @@ pub struct Settings {
     pub no_touchdown_ratio: f64,
     /// Mean radius ratio at and above which the rotor is taken as in permanent contact, 1;
     /// between `no_touchdown_ratio` and this, combined rub and bouncing. Default 0.96: in
-    /// contact `r = c + δ ≥ c`, so the noise-corrected mean is ≥ 1; the 4 % margin is six
-    /// standard errors of the mean of L = 1269 samples at SNR 10 dB (σ ≈ 0.22 c per axis,
-    /// standard error ≈ 0.006 c) and stays above the bouncing of the reference model (≤ 0.93).
+    /// contact `r = c + δ ≥ c`, so the noise-corrected mean is ≥ 1; the 4 % margin is more than five
+    /// standard errors of the mean of L = 952 samples at SNR 10 dB (σ ≈ 0.22 c per axis,
+    /// standard error ≈ 0.007 c) and stays above the bouncing of the reference model (≤ 0.93).
     pub contact_ratio: f64,
+    /// Mean shortfall of the radius below the clearance, `mean(max(0, c − r))/c`, above which
+    /// the rotor is taken as bouncing even when the mean radius is near `c`, 1. Default 0.01:
+    /// the orbit classes call a rotor bouncing when it is out of contact at least 10 % of the
+    /// time; 10 % of the time in flights averaging 0.1 c deep (a free flight from the bottom
+    /// of `sqrt(1.2 c/g)`, 5.5 ms at c = 0.25 mm) gives 0.01. On a soft support the impacts
+    /// push `r` above `c` and hide such flights from the mean radius, not from the shortfall.
+    pub shortfall_ratio: f64,
     /// Frequency separating pendulum (below) from full rub (above), Hz. Default `2·f_p`
     /// (see [`SPLIT_OVER_PENDULUM`]).
     pub split_frequency: f64,
     /// Horizontal amplitude ratio `A_h = sqrt(2·var(x))/c` separating pendulum (below) from
-    /// full rub (above), 1. Default `sin 45° ≈ 0.707`: a full rub round the bore gives
-    /// `A_h = 1`; a pendulum swinging by ±φ₀ gives at most `sin φ₀`, and swings beyond 45°
-    /// would leave the race near the top of the arc at the speeds seen in touchdowns.
+    /// full rub (above), 1. Default `sin 60° ≈ 0.866`: a full rub round the bore gives
+    /// `A_h ≥ 1` (more when the support yields); a pendulum swinging by ±φ₀ gives less than
+    /// `sin φ₀`, and it stays in contact only for φ₀ < 90° (the normal force at the turning
+    /// points is `m g cos φ₀`). The widest pendulum of the reference scenarios swings to
+    /// `sin φ₀ ≈ 0.76` (49°); 60° lies between it and the full rub.
     pub amplitude_split: f64,
     /// Orbit-centre ratio `|mean(x + i·y)|/c` below which the orbit is taken as centred
     /// (full rub), 1. Default `J0(π/2)/2 ≈ 0.236`: a pendulum arc of amplitude φ₀ ≤ 90° keeps
@@ -117,15 +130,16 @@ pub struct Settings {
     /// Power ratio a spectral line must exceed over the estimated noise floor, 1. Default
     /// `ln(N/p_fa)` with `N` the FFT size and `p_fa = 1e-3`: the periodogram of white
     /// Gaussian noise is exponentially distributed, so the chance that any of the `N` bins
-    /// exceeds the threshold is `N·exp(−T) = p_fa` (≈ 14.5, 11.6 dB for N = 2048).
+    /// exceeds the threshold is `N·exp(−T) = p_fa` (≈ 13.8, 11.4 dB for N = 1024).
     pub peak_threshold: f64,
     /// Smallest amplitude a spectral line must have to count, m. Default `1e-3·c` (0.25 µm
     /// at c = 0.25 mm, the resolution of an eddy-current displacement sensor); stops
     /// rounding-level ripple of noise-free signals from being read as a line.
     pub min_line_amplitude: f64,
     /// Hysteresis: a new class replaces the reported one only after winning this many
-    /// consecutive analyses, 1. Default 3: if single analyses err independently with
-    /// probability p, a false switch needs p³ (1.25e-4 for p = 5 %).
+    /// consecutive analyses, 1. Default 2: if single analyses err independently with
+    /// probability p, a false switch needs p² (0.25 % for p = 5 %), at the price of one hop
+    /// of latency. The first analysis sets the class directly.
     pub hysteresis: u32,
 }
 
@@ -182,7 +196,7 @@ impl Settings {
         } else {
             MIN_WINDOW
         };
-        let hop = (window_len / 4).max(1);
+        let hop = (window_len / 6).max(1);
         let fft_len = window_len.next_power_of_two();
         Settings {
             clearance,
@@ -193,12 +207,13 @@ impl Settings {
             taper: Taper::Hann,
             no_touchdown_ratio: 0.5,
             contact_ratio: 0.96,
+            shortfall_ratio: 0.01,
             split_frequency: SPLIT_OVER_PENDULUM * pendulum_frequency,
-            amplitude_split: core::f64::consts::FRAC_1_SQRT_2,
+            amplitude_split: 0.75f64.sqrt(),
             centroid_split: 0.236,
             peak_threshold: (fft_len as f64 / LINE_FALSE_ALARM).ln(),
             min_line_amplitude: 1e-3 * clearance,
-            hysteresis: 3,
+            hysteresis: 2,
         }
     }
 
@@ -206,7 +221,7 @@ impl Settings {
     /// which are derived from the window, follow it.
     pub fn with_window_len(mut self, window_len: usize) -> Settings {
         self.window_len = window_len;
-        self.hop = (window_len / 4).max(1);
+        self.hop = (window_len / 6).max(1);
         self.peak_threshold = (window_len.next_power_of_two() as f64 / LINE_FALSE_ALARM).ln();
         self
     }
@@ -280,6 +295,16 @@ impl Settings {
                 ),
             ));
         }
+        if !(self.shortfall_ratio.is_finite()
+            && self.shortfall_ratio > 0.0
+            && self.shortfall_ratio < 1.0)
+        {
+            return Err(err(
+                "shortfall_ratio",
+                self.shortfall_ratio,
+                "a ratio between 0 and 1",
+            ));
+        }
         let nyquist = 0.5 * self.sample_rate;
         if !(self.split_frequency.is_finite()
             && self.split_frequency > 0.0
@@ -350,11 +375,11 @@ mod tests {
     fn derived_defaults_for_the_reference_rotor() {
         let s = Settings::derived(0.25e-3, 10e3);
         assert!((s.pendulum_frequency - 31.52).abs() < 0.01);
-        assert_eq!(s.window_len, 1269);
-        assert_eq!(s.hop, 317);
-        assert_eq!(s.fft_len(), 2048);
+        assert_eq!(s.window_len, 952);
+        assert_eq!(s.hop, 158);
+        assert_eq!(s.fft_len(), 1024);
         assert!((s.split_frequency - 63.04).abs() < 0.02);
-        assert!((s.peak_threshold - 14.53).abs() < 0.01);
+        assert!((s.peak_threshold - 13.84).abs() < 0.01);
         s.validate().unwrap();
     }
 
@@ -366,7 +391,7 @@ mod tests {
         assert_eq!(e.name, "hop");
         let text = e.to_string();
         assert!(
-            text.contains("hop") && text.contains('0') && text.contains("1269"),
+            text.contains("hop") && text.contains('0') && text.contains("952"),
             "{text}"
         );
 

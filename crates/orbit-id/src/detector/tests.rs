@@ -126,7 +126,7 @@ fn bouncing_is_bouncing() {
 }
 
 #[test]
-fn not_ready_until_the_first_window_and_debounced_afterwards() {
+fn not_ready_until_the_first_window_then_one_analysis_per_hop() {
     let s = settings();
     let mut det = Detector::new(s.clone()).unwrap();
     let sig = synth::full_rub(C, FS, 1.0, -700.0, 1.0);
@@ -140,13 +140,8 @@ fn not_ready_until_the_first_window_and_debounced_afterwards() {
             analyses += 1;
             let d = det.decision();
             assert_eq!(d.raw_class, OrbitClass::FullRub);
-            // The first class must win `hysteresis` analyses too.
-            let want = if analyses < s.hysteresis as usize {
-                OrbitClass::NoTouchdown
-            } else {
-                OrbitClass::FullRub
-            };
-            assert_eq!(d.class, want, "analysis {analyses}");
+            // The first analysis sets the class directly.
+            assert_eq!(d.class, OrbitClass::FullRub, "analysis {analyses}");
         }
     }
     assert_eq!(det.decision().analyses, analyses as u64);
@@ -361,7 +356,7 @@ fn deserialisation_rejects_inconsistent_snapshots() {
     let e = serde_json::from_value::<Detector>(v)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("window_len = 1000") && e.contains("1269"), "{e}");
+    assert!(e.contains("window_len = 1000") && e.contains("952"), "{e}");
     let mut v: serde_json::Value = serde_json::to_value(&det).unwrap();
     v["format"] = serde_json::json!(99);
     let e = serde_json::from_value::<Detector>(v)

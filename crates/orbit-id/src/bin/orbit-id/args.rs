@@ -25,8 +25,8 @@ OPTIONS:
     -o, --output PATH   write the timeline to PATH (atomically) instead of standard output;
                         the summary then goes to standard output, otherwise to standard error
     --window N          analysis window, samples [derived from clearance and sample rate]
-    --hop N             samples between analyses [window/4]
-    --hysteresis K      consecutive analyses a new class must win [3]
+    --hop N             samples between analyses [window/6]
+    --hysteresis K      consecutive analyses a new class must win [2]
     -q, --quiet         no summary
     -h, --help          this help
     -V, --version       version

@@ -163,7 +163,7 @@ fn run(a: &Args) -> Result<(), String> {
     if let Some(w) = a.window {
         settings.window_len = w;
         if a.hop.is_none() {
-            settings.hop = (w / 4).max(1);
+            settings.hop = (w / 6).max(1);
         }
     }
     if let Some(h) = a.hop {

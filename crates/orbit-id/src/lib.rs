@@ -92,6 +92,14 @@
 //!   bins stay below the threshold with probability 1 − 10⁻³;
 //! * `min_line_amplitude = 10⁻³ c`; `hysteresis = 2` (false switch ∝ p²).
 //!
+//! # Known limits
+//!
+//! * Bouncing hidden by a soft support (mean radius ≥ `contact_ratio`) is caught only through
+//!   the shortfall; its noise correction `σ̂/√(2π)` is 0.09 c at SNR 10 dB, so flights that
+//!   average less than that (shallow, short hops) are then taken as permanent contact.
+//! * Every class change is seen about one window late (7/6 of a window with the debounce);
+//!   short episodes (a few separations at the onset of a whip) are averaged away.
+//!
 //! # Samples that are not numbers
 //!
 //! [`Detector::push`] counts and ignores a sample whose `x` or `y` is NaN, infinite or larger

@@ -166,6 +166,35 @@ pub fn bouncing(
     Signal { x, y, sample_rate }
 }
 
+/// Combined rub and bouncing on a soft support: the rotor dwells `dwell` s at the bottom of
+/// the bore pressed `overshoot·c` into the yielding race (`r = (1 + overshoot)·c`), then flies
+/// for `flight` s on a parabola `depth·c` deep, again and again, drifting sideways a little.
+/// Its mean radius is near (or above) `c`, so the mean alone misses the flights.
+pub fn soft_support_bouncing(
+    clearance: f64,
+    sample_rate: f64,
+    duration: f64,
+    dwell: f64,
+    flight: f64,
+    depth: f64,
+    overshoot: f64,
+) -> Signal {
+    let period = dwell + flight;
+    from_fn(sample_rate, duration, |t| {
+        let k = (t / period).floor();
+        let u = t - k * period;
+        let r = if u < dwell {
+            (1.0 + overshoot) * clearance
+        } else {
+            let v = (u - dwell) / flight;
+            clearance * (1.0 - 4.0 * depth * v * (1.0 - v))
+        };
+        // The contact point wanders ±10° round the bottom from one bounce to the next.
+        let ang = -0.5 * PI + 0.17 * (1.3 * k).sin();
+        (r * ang.cos(), r * ang.sin())
+    })
+}
+
 /// Adds white Gaussian noise of standard deviation `sigma` (m) to each axis.
 pub fn add_noise(signal: &mut Signal, sigma: f64, seed: u64) {
     let mut rng = Rng::new(seed);

@@ -126,6 +126,60 @@ fn bouncing_is_bouncing() {
 }
 
 #[test]
+fn bouncing_on_a_soft_support_is_caught_by_the_shortfall() {
+    let sig = synth::soft_support_bouncing(C, FS, 1.0, 0.014, 0.006, 0.2, 0.06);
+    let d = last(&sig);
+    assert!(d.mean_radius_ratio > 0.99, "{}", d.mean_radius_ratio);
+    assert_eq!(
+        d.paper_class,
+        OrbitClass::Pendulum,
+        "the mean radius alone misses it"
+    );
+    assert_eq!(d.class, OrbitClass::RubBouncing);
+    // 30 % of the time in flights 2/3·0.2 c deep on average: 0.04, less what the broadband
+    // kinks of the signal make the noise estimate subtract.
+    assert!(
+        d.shortfall_ratio > 0.02 && d.shortfall_ratio < 0.045,
+        "{}",
+        d.shortfall_ratio
+    );
+    // At 10 dB the noise correction of the shortfall (σ/√(2π) ≈ 0.09 c) exceeds these shallow
+    // flights (0.04 c): a known limit, see the crate documentation.
+    for snr in [30.0, 20.0] {
+        let mut noisy = sig.clone();
+        synth::add_noise_snr(&mut noisy, snr, 21);
+        let (acc, paper) = accuracy(&noisy, OrbitClass::RubBouncing);
+        assert!(
+            acc >= 0.99 && paper < 0.5,
+            "{snr} dB: {acc} vs paper {paper}"
+        );
+    }
+}
+
+#[test]
+fn a_whirl_whose_radius_dips_below_the_clearance_stays_full_rub() {
+    // The race and its support orbit with the rotor: the housing-fixed sensor sees the
+    // radius swing between 0.9 c and 1.3 c while the contact goes round.
+    let n = 10_000;
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for i in 0..n {
+        let t = i as f64 / FS;
+        let th = -TAU * 170.0 * t;
+        let r = C * (1.1 + 0.2 * (TAU * 510.0 * t).sin());
+        x.push(r * th.cos());
+        y.push(r * th.sin());
+    }
+    let d = last(&Signal {
+        x,
+        y,
+        sample_rate: FS,
+    });
+    assert!(d.shortfall_ratio > 0.01, "{}", d.shortfall_ratio);
+    assert_eq!(d.class, OrbitClass::FullRub);
+    assert!((d.whirl_frequency + 170.0).abs() < bin());
+}
+
+#[test]
 fn not_ready_until_the_first_window_then_one_analysis_per_hop() {
     let s = settings();
     let mut det = Detector::new(s.clone()).unwrap();

@@ -53,7 +53,9 @@ struct Row {
     whirl_frequency: f64,
     horizontal_amplitude_ratio: f64,
     centroid_ratio: f64,
+    shortfall_ratio: f64,
     noise_std: f64,
+    full_rub_score: f64,
     confidence: f64,
 }
 
@@ -70,13 +72,15 @@ impl Row {
             whirl_frequency: d.whirl_frequency,
             horizontal_amplitude_ratio: d.horizontal_amplitude_ratio,
             centroid_ratio: d.centroid_ratio,
+            shortfall_ratio: d.shortfall_ratio,
             noise_std: d.noise_std,
+            full_rub_score: d.full_rub_score,
             confidence: d.confidence,
         }
     }
 }
 
-const CSV_HEADER: &str = "time,class,class_name,raw_class,paper_class,mean_radius_ratio,dominant_frequency,whirl_frequency,horizontal_amplitude_ratio,centroid_ratio,noise_std,confidence";
+const CSV_HEADER: &str = "time,class,class_name,raw_class,paper_class,mean_radius_ratio,dominant_frequency,whirl_frequency,horizontal_amplitude_ratio,centroid_ratio,shortfall_ratio,noise_std,full_rub_score,confidence";
 
 #[derive(Debug, Serialize)]
 struct ClassSummary {
@@ -203,7 +207,7 @@ fn run(a: &Args) -> Result<(), String> {
             for r in &rows {
                 let _ = writeln!(
                     out,
-                    "{},{},{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                     r.time,
                     r.class,
                     r.class_name,
@@ -214,7 +218,9 @@ fn run(a: &Args) -> Result<(), String> {
                     r.whirl_frequency,
                     r.horizontal_amplitude_ratio,
                     r.centroid_ratio,
+                    r.shortfall_ratio,
                     r.noise_std,
+                    r.full_rub_score,
                     r.confidence
                 );
             }

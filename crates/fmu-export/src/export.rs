@@ -772,10 +772,11 @@ pub unsafe fn get_status<M: FmuModel>(
             if value.is_null() {
                 return comp.instance.error(C, "value is NULL");
             }
-            let _ = kind;
-            comp.instance.unsupported(
+            // FMI 2.0.4, 2.1.3: a Co-Simulation FMU returns fmi2Discard for a status it
+            // cannot provide.
+            comp.instance.discard(
                 C,
-                "fmi2DoStep never returns fmi2Pending, so there is no asynchronous status",
+                &format!("status kind {kind}: fmi2DoStep never returns fmi2Pending, so there is no asynchronous status"),
             )
         })
     }
@@ -796,7 +797,10 @@ pub unsafe fn get_real_status<M: FmuModel>(
                 return comp.instance.error(C, "value is NULL");
             }
             if kind != FMI2_LAST_SUCCESSFUL_TIME {
-                return comp.instance.error(
+                if let Err(s) = comp.instance.check(C) {
+                    return s;
+                }
+                return comp.instance.discard(
                     C,
                     &format!("status kind {kind} has no Real value; expected fmi2LastSuccessfulTime ({FMI2_LAST_SUCCESSFUL_TIME})"),
                 );
@@ -827,7 +831,10 @@ pub unsafe fn get_boolean_status<M: FmuModel>(
                 return comp.instance.error(C, "value is NULL");
             }
             if kind != FMI2_TERMINATED {
-                return comp.instance.error(
+                if let Err(s) = comp.instance.check(C) {
+                    return s;
+                }
+                return comp.instance.discard(
                     C,
                     &format!("status kind {kind} has no Boolean value; expected fmi2Terminated ({FMI2_TERMINATED})"),
                 );
@@ -862,9 +869,11 @@ pub unsafe fn get_other_status<M: FmuModel>(
             if value.is_null() {
                 return comp.instance.error(call, "value is NULL");
             }
-            comp.instance.unsupported(
+            comp.instance.discard(
                 call,
-                &format!("status kind {kind}: fmi2DoStep never returns fmi2Pending"),
+                &format!(
+                    "status kind {kind} is not available: fmi2DoStep never returns fmi2Pending"
+                ),
             )
         })
     }

@@ -164,6 +164,17 @@ impl<M: FmuModel> Instance<M> {
         Status::Fatal
     }
 
+    /// Returns `fmi2Discard` for a status value the FMU cannot provide (FMI 2.0.4, 2.1.3),
+    /// logged under `logStatusDiscard` when debug logging asks for it.
+    pub fn discard(&self, call: Call, message: &str) -> Status {
+        self.warn(
+            Category::StatusDiscard,
+            Status::Discard,
+            &format!("{}: {message}", call.name()),
+        );
+        Status::Discard
+    }
+
     fn warn(&self, cat: Category, status: Status, message: &str) {
         if self.enabled(cat) {
             self.sink.log(status, cat.name(), message);
@@ -764,10 +775,12 @@ impl<M: FmuModel> Instance<M> {
         let payload = serial::open(M::info().guid, bytes).map_err(|msg| self.error(C, &msg))?;
         let snapshot: Snapshot<M> = postcard::from_bytes(payload)
             .map_err(|e| self.error(C, &format!("the state payload does not decode: {e}")))?;
+        // Error is reached without a model when fmi2ExitInitializationMode fails; nothing
+        // allowed in Error uses the model.
         if snapshot.model.is_none()
             && !matches!(
                 snapshot.state,
-                State::Instantiated | State::InitializationMode
+                State::Instantiated | State::InitializationMode | State::Error
             )
         {
             return Err(self.error(

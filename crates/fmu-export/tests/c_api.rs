@@ -458,7 +458,8 @@ fn unsupported_functions_are_refused() {
         assert_eq!(status, ERROR, "{name}");
     }
     assert_eq!(f.cancel_step(), ERROR);
-    assert_eq!(f.do_step_status(), ERROR);
+    // A status the FMU cannot provide is fmi2Discard (FMI 2.0.4, 2.1.3), not fmi2Error.
+    assert_eq!(f.do_step_status(), DISCARD);
     assert!(
         f.log()
             .iter()

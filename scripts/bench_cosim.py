@@ -1,0 +1,193 @@
+#!/usr/bin/env python3
+"""Co-simulation benchmark: RotorTdb -> OrbitIdentifier under three masters, and memory.
+
+    bench_cosim.py TOUCHDOWN_COSIM_BINARY OUT.json [--quick]
+
+* fmpy master: `cosim.run` (scripts/cosim.py; records 25 outputs per step), and a lean fmpy
+  loop that only exchanges x, y and steps both units (the floor of an fmpy master);
+* Rust-native master: the `touchdown-cosim` binary (fmi crate);
+* fmpy.ssp: `build_ssp.simulate` on the SSP of the same system.
+At 1, 10 and 100 kHz communication rate (the identifier samples at the same rate). The
+fixed cost (unpacking, instantiation) of the Rust master and of fmpy.ssp is removed by
+also running 10 steps and taking the difference. A cProfile of the fmpy master at 10 kHz
+says where its time goes and counts the FMI calls per step. Memory: the Rust master's RSS
+sampled from /proc during a long run, and the RSS of a lean fmpy loop over the same span.
+"""
+from __future__ import annotations
+
+import cProfile
+import json
+import os
+import pstats
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import build_ssp  # noqa: E402
+import cosim  # noqa: E402
+
+SCENARIO = "pendulum_reference"
+
+
+def rss_kib(pid: int | str = "self") -> tuple[int, int]:
+    """(VmRSS, VmHWM) of a process in KiB."""
+    text = Path(f"/proc/{pid}/status").read_text()
+    rss = int(re.search(r"VmRSS:\s+(\d+)", text).group(1))
+    hwm = int(re.search(r"VmHWM:\s+(\d+)", text).group(1))
+    return rss, hwm
+
+
+def rust_master(binary: str, stop: float, step: float, reps: int = 3) -> float:
+    """Best wall time of a whole run of the Rust master process (start, opening the FMUs,
+    the run, exit), timed from outside."""
+    best = float("inf")
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        subprocess.run([binary, "--scenario", SCENARIO, "--stop-time", repr(stop), "--step", repr(step)],
+                       check=True, capture_output=True)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def lean_fmpy(values: dict, clearance: float, stop: float, step: float, rss_every: int = 0):
+    """The smallest fmpy master: per step get x, y; set them; two doStep calls."""
+    plant = cosim.Unit(cosim.FMU_DIR / "RotorTdb.fmu", "plant")
+    ident = cosim.Unit(cosim.FMU_DIR / "OrbitIdentifier.fmu", "identifier")
+    samples = []
+    try:
+        for u in (plant, ident):
+            u.fmu.setupExperiment(startTime=0.0, stopTime=stop)
+        plant.set_start_values(values)
+        ident.set_start_values({"clearance": clearance, "sample_rate": 1.0 / step})
+        for u in (plant, ident):
+            u.fmu.enterInitializationMode()
+            u.fmu.exitInitializationMode()
+        xy = [plant.vars["x"].valueReference, plant.vars["y"].valueReference]
+        xin = [ident.vars["x"].valueReference, ident.vars["y"].valueReference]
+        n = int(round(stop / step))
+        p, i = plant.fmu, ident.fmu
+        t0 = time.perf_counter()
+        for k in range(n):
+            t = k * step
+            i.setReal(xin, p.getReal(xy))
+            p.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            i.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            if rss_every and k % rss_every == 0:
+                samples.append(((k + 1) * step, time.perf_counter() - t0, *rss_kib()))
+        wall = time.perf_counter() - t0
+    finally:
+        plant.free()
+        ident.free()
+    return wall, samples
+
+
+def profile_fmpy(values: dict, clearance: float, stop: float, step: float) -> dict:
+    prof = cProfile.Profile()
+    prof.enable()
+    cosim.run(values, clearance, stop, step)
+    prof.disable()
+    st = pstats.Stats(prof)
+    n = int(round(stop / step))
+    rows = []
+    total = 0.0
+    for (file, line, func), (cc, nc, tt, ct, callers) in st.stats.items():
+        total += tt
+        rows.append({"function": f"{Path(file).name}:{func}", "calls": nc, "tottime_s": tt, "cumtime_s": ct})
+    rows.sort(key=lambda r: -r["tottime_s"])
+    fmi = {}
+    for r in rows:
+        name = r["function"]
+        if name.startswith("fmi2.py:") or name.startswith("fmi1.py:"):
+            fmi[name.split(":", 1)[1]] = {"per_step": r["calls"] / n, "cumtime_s": r["cumtime_s"]}
+
+    def cum(pattern: str) -> float:
+        return sum(r["cumtime_s"] for r in rows if re.fullmatch(pattern, r["function"]))
+
+    return {"steps": n, "total_tottime_s": total, "top": rows[:15], "fmi_calls": fmi,
+            "doStep_cumtime_s": cum(r"fmi2\.py:doStep"),
+            "record_cumtime_s": cum(r"cosim\.py:record")}
+
+
+def main() -> int:
+    binary, out_path = sys.argv[1], Path(sys.argv[2])
+    quick = "--quick" in sys.argv
+    values, entry = cosim.load_scenario(SCENARIO)
+    clearance = entry["identifier_clearance"]
+    rates = {1e3: 1.0, 1e4: 0.5, 1e5: 0.1} if not quick else {1e3: 0.5, 1e4: 0.2, 1e5: 0.03}
+    results = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for rate, stop in rates.items():
+            step = 1.0 / rate
+            n = int(round(stop / step))
+            row = {"rate_hz": rate, "step_s": step, "stop_time": stop, "steps": n}
+            res = cosim.run(values, clearance, stop, step)
+            row["fmpy_s"] = res.wall_time
+            row["fmpy_lean_s"], _ = lean_fmpy(values, clearance, stop, step)
+            # The Rust master runs 10 times as long (for timing resolution), scaled back to n steps.
+            long_, short = rust_master(binary, 10 * stop, step), rust_master(binary, 10 * step, step)
+            row["rust_total_s"] = long_
+            row["rust_s"] = max(long_ - short, 1e-9) * n / (10 * n - 10)
+            ssp = Path(tmp) / f"{SCENARIO}_{int(rate)}.ssp"
+            build_ssp.build(SCENARIO, ssp, step)
+            t0 = time.perf_counter()
+            build_ssp.simulate(ssp, stop, step)
+            ssp_long = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            build_ssp.simulate(ssp, 10 * step, step)
+            ssp_short = time.perf_counter() - t0
+            row["ssp_total_s"] = ssp_long
+            row["ssp_s"] = max(ssp_long - ssp_short, 1e-9) * n / (n - 10)
+            for k in ("fmpy", "fmpy_lean", "rust", "ssp"):
+                row[f"{k}_us_per_step"] = 1e6 * row[f"{k}_s"] / n
+            row["ratio_fmpy_over_rust"] = row["fmpy_s"] / row["rust_s"]
+            row["ratio_lean_over_rust"] = row["fmpy_lean_s"] / row["rust_s"]
+            row["ratio_ssp_over_rust"] = row["ssp_s"] / row["rust_s"]
+            print(f"cosim {rate:>8.0f} Hz: fmpy {row['fmpy_us_per_step']:.1f} us/step, lean fmpy "
+                  f"{row['fmpy_lean_us_per_step']:.1f}, Rust {row['rust_us_per_step']:.2f}, ssp "
+                  f"{row['ssp_us_per_step']:.1f}", flush=True)
+            results.append(row)
+
+    prof = profile_fmpy(values, clearance, 0.2 if quick else 0.5, 1e-4)
+
+    # Memory: the Rust master over a long run, RSS sampled from /proc.
+    mem_stop = 10.0 if quick else 60.0
+    mem_step = 1e-4
+    proc = subprocess.Popen([binary, "--scenario", SCENARIO, "--stop-time", repr(mem_stop), "--step", repr(mem_step)],
+                            stdout=subprocess.PIPE, text=True)
+    samples = []
+    t0 = time.perf_counter()
+    while proc.poll() is None:
+        try:
+            samples.append((time.perf_counter() - t0, *rss_kib(proc.pid)))
+        except (FileNotFoundError, AttributeError, ProcessLookupError):
+            break
+        time.sleep(0.01)
+    out = proc.communicate()[0]
+    rust_wall = float(re.search(r"in ([0-9.eE+-]+) s wall time", out).group(1))
+    # Peak RSS as /usr/bin/time -v reports it (the process's high-water mark, from wait4).
+    peak = None
+    if Path("/usr/bin/time").exists():
+        r = subprocess.run(["/usr/bin/time", "-v", binary, "--scenario", SCENARIO, "--stop-time", repr(mem_stop),
+                            "--step", repr(mem_step)], capture_output=True, text=True)
+        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", r.stderr)
+        peak = int(m.group(1)) if m else None
+    lean_stop = 10.0 if quick else 60.0
+    every = int(round(0.5 / mem_step))
+    lean_wall, lean_samples = lean_fmpy(values, clearance, lean_stop, mem_step, rss_every=every)
+    memory = {
+        "stop_time": mem_stop, "step": mem_step, "steps": int(round(mem_stop / mem_step)),
+        "rust_wall_s": rust_wall, "rust_samples": samples, "rust_peak_rss_kib_time_v": peak,
+        "trace_bytes_per_step": 8 * 3 + 4 * 2 + 8 * 3,
+        "lean_fmpy_stop_time": lean_stop, "lean_fmpy_wall_s": lean_wall, "lean_fmpy_samples": lean_samples,
+    }
+    out_path.write_text(json.dumps({"scenario": SCENARIO, "rates": results, "profile": prof, "memory": memory,
+                                    "fmpy_version": __import__("fmpy").__version__}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

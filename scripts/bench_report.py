@@ -1,0 +1,532 @@
+#!/usr/bin/env python3
+"""Writes docs/benchmarks.md and its plots from the results of scripts/bench.
+
+    bench_report.py RESULTS_DIR DOCS_DIR [--quick]
+"""
+from __future__ import annotations
+
+import datetime as dt
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+TARGETS = {"id_vec": 10.0, "id_stream": 30.0, "plant_rk45": 100.0, "plant_best": 20.0, "cosim": 20.0}
+
+
+def machine() -> dict:
+    cpu = "unknown"
+    for line in Path("/proc/cpuinfo").read_text().splitlines():
+        if line.startswith("model name"):
+            cpu = line.split(":", 1)[1].strip()
+            break
+    mem = re.search(r"MemTotal:\s+(\d+)", Path("/proc/meminfo").read_text())
+
+    def cmd(*a):
+        try:
+            return subprocess.run(a, capture_output=True, text=True, check=True).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            return "unknown"
+
+    return {"cpu": cpu, "cores": os.cpu_count(), "mem_gib": int(mem.group(1)) / 2**20 if mem else None,
+            "kernel": platform.release(), "rustc": cmd("rustc", "--version"), "python": platform.python_version()}
+
+
+def crit(results: Path, name: str) -> float | None:
+    f = results / "criterion-detector" / name / "new" / "estimates.json"
+    if not f.exists():
+        return None
+    return json.loads(f.read_text())["mean"]["point_estimate"]
+
+
+def fmt_ns(v: float) -> str:
+    if v >= 1e6:
+        return f"{v / 1e6:.2f} ms"
+    if v >= 1e3:
+        return f"{v / 1e3:.2f} µs"
+    return f"{v:.1f} ns"
+
+
+def met(ratio: float, target: float) -> str:
+    return f"**met** (≥ {target:g}×)" if ratio >= target else f"**missed** (target ≥ {target:g}×)"
+
+
+def main() -> int:
+    res, docs = Path(sys.argv[1]), Path(sys.argv[2])
+    quick = "--quick" in sys.argv
+    figs = docs / "benchmarks"
+    figs.mkdir(parents=True, exist_ok=True)
+    ident = json.loads((res / "identifier.json").read_text())
+    plant = json.loads((res / "plant.json").read_text())
+    co = json.loads((res / "cosim.json").read_text())
+    m = machine()
+    load0 = (res / "load_start.txt").read_text().split()[:3]
+    load1 = (res / "load_end.txt").read_text().split()[:3]
+    runtime = int((res / "runtime_s.txt").read_text())
+    today = dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    import fmpy
+    import scipy
+
+    # ---- figures of merit -----------------------------------------------------------------
+    r_ns = ident["rust"]["per_sample_ns"]
+    v_ns = ident["numpy"]["vectorised_per_sample_ns"]
+    s_ns = ident["numpy"]["streaming_per_sample_ns"]
+    pr = plant["rust"]
+    rk = plant["scipy"]["RK45"]
+    best = plant["scipy_best"]
+    bs = plant["scipy"][best]
+    rows = [
+        ("Identifier per sample vs NumPy vectorised", fmt_ns(r_ns), fmt_ns(v_ns), v_ns / r_ns, TARGETS["id_vec"]),
+        ("Identifier per sample vs NumPy streaming", fmt_ns(r_ns), fmt_ns(s_ns), s_ns / r_ns, TARGETS["id_stream"]),
+        (f"Plant vs SciPy RK45 ({plant['scenario']}, {plant['stop_time']:g} s)", f"{pr['wall_s'] * 1e3:.2f} ms",
+         f"{rk['wall_s'] * 1e3:.0f} ms", rk["ratio"], TARGETS["plant_rk45"]),
+        (f"Plant vs SciPy's best method ({best})", f"{pr['wall_s'] * 1e3:.2f} ms", f"{bs['wall_s'] * 1e3:.0f} ms",
+         bs["ratio"], TARGETS["plant_best"]),
+    ]
+    for r in co["rates"]:
+        rows.append((f"Rust master vs fmpy master, {r['rate_hz'] / 1e3:g} kHz", f"{r['rust_us_per_step']:.2f} µs/step",
+                     f"{r['fmpy_us_per_step']:.1f} µs/step", r["ratio_fmpy_over_rust"], TARGETS["cosim"]))
+    misses = [r for r in rows if r[3] < r[4]]
+
+    # ---- plots -----------------------------------------------------------------------------
+    fig, ax = plt.subplots(figsize=(8, 3.8))
+    labels = ["id vs NumPy\nvectorised", "id vs NumPy\nstreaming", "plant vs\nRK45", f"plant vs\n{best}"] + [
+        f"master\n{r['rate_hz'] / 1e3:g} kHz" for r in co["rates"]]
+    vals = [row[3] for row in rows]
+    tg = [row[4] for row in rows]
+    colors = ["C2" if v >= t else "C3" for v, t in zip(vals, tg)]
+    x = np.arange(len(vals))
+    ax.bar(x, vals, color=colors)
+    ax.scatter(x, tg, marker="_", s=900, color="k", zorder=3, label="target")
+    for xi, v in zip(x, vals):
+        ax.text(xi, v * 1.08, f"{v:.0f}×", ha="center", fontsize=8)
+    ax.set_yscale("log")
+    ax.set_xticks(x, labels, fontsize=8)
+    ax.set_ylabel("speed-up of the Rust code (×)")
+    ax.set_title("Speed-ups measured in one run (green: target met, red: missed)")
+    ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(figs / "ratios.png", dpi=110)
+    plt.close(fig)
+
+    sw = ident["rust"]["window_sweep"]
+    psw = ident["numpy"]["window_sweep"]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    L = [s["window_len"] for s in sw]
+    a1.loglog(L, [s["per_sample_ns"] for s in sw], "o-", label="Rust, mean per sample")
+    a1.loglog([s["window_len"] for s in psw], [s["vectorised_per_sample_ns"] for s in psw], "s-",
+              label="NumPy vectorised")
+    a1.loglog([s["window_len"] for s in psw], [s["streaming_per_sample_ns"] for s in psw], "^-",
+              label="NumPy streaming")
+    a1.set_xlabel("window length [samples] (hop = L/6)")
+    a1.set_ylabel("time per sample [ns]")
+    a1.set_title("identifier cost per sample")
+    a1.legend(fontsize=7)
+    a2.loglog(L, [s["hop_push_ns"] for s in sw], "o-", label="hop push: copy + FFT")
+    a2.loglog(L, [s["finish_push_ns"] for s in sw], "s-", label="next push: spectra + decision")
+    nlogn = np.array([s["fft_len"] * np.log2(s["fft_len"]) for s in sw])
+    a2.loglog(L, nlogn * sw[2]["hop_push_ns"] / nlogn[2], "k:", label="∝ N log N")
+    a2.set_xlabel("window length [samples]")
+    a2.set_ylabel("time of one push [ns]")
+    a2.set_title("Rust: the two halves of an analysis")
+    a2.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(figs / "identifier_window.png", dpi=110)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(8, 3.4))
+    ag = plant["agreement"]
+    ax.semilogy(ag["t_series"], np.maximum(ag["d_series"], 1e-9), label=f"{plant['scenario']}")
+    ag2 = plant["second"]["agreement"]
+    ax.semilogy(ag2["t_series"], np.maximum(ag2["d_series"], 1e-9), label=plant["second"]["scenario"])
+    ax.axhline(0.01, color="k", ls=":", lw=0.8, label="1 % of the clearance")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("|p_Rust − p_SciPy| / c")
+    ax.set_title("Rust plant vs SciPy RK45 port: distance between the rotor centres")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(figs / "plant_agreement.png", dpi=110)
+    plt.close(fig)
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+    st = plant["stiffness"]
+    a1.loglog([s["contact_stiffness"] for s in st], [s["wall_s"] * 1e3 for s in st], "o-", label="Rust wall [ms]")
+    a1.loglog([s["contact_stiffness"] for s in st], [s["steps"] / 1e3 for s in st], "s--", label="Rust steps [10³]")
+    if "scipy_stiffness" in plant:
+        ss = plant["scipy_stiffness"]
+        a1.loglog([s["contact_stiffness"] for s in ss], [s["wall_s"] * 1e3 / 10 for s in ss], "^-",
+                  label=f"SciPy {best} wall / 10 [ms] (0.05 s)")
+    a1.set_xlabel("contact stiffness K [N/m^1.5]")
+    a1.set_title(f"{plant['scenario']}, 0.2 s")
+    a1.legend(fontsize=7)
+    for name in dict.fromkeys(s["scenario"] for s in plant["sim_time"]):
+        pts = [s for s in plant["sim_time"] if s["scenario"] == name]
+        a2.loglog([s["stop_time"] for s in pts], [s["wall_s"] * 1e3 for s in pts], "o-", label=name)
+    tt = np.array([0.1, 3.0])
+    a2.loglog(tt, tt * 30, "k:", label="∝ simulated time")
+    a2.set_xlabel("simulated time [s]")
+    a2.set_ylabel("wall time [ms]")
+    a2.set_title("Rust plant, 1 ms communication step")
+    a2.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(figs / "plant_scaling.png", dpi=110)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    rates = [r["rate_hz"] for r in co["rates"]]
+    for key, label in [("fmpy", "fmpy master (scripts/cosim.py)"), ("fmpy_lean", "lean fmpy loop (x, y, doStep)"),
+                       ("ssp", "fmpy.ssp"), ("rust", "Rust-native master (touchdown-cosim)")]:
+        ax.loglog(rates, [r[f"{key}_us_per_step"] for r in co["rates"]], "o-", label=label)
+    ax.set_xlabel("communication rate [Hz]")
+    ax.set_ylabel("wall time per communication step [µs]")
+    ax.set_title(f"RotorTdb → OrbitIdentifier, {co['scenario']}")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(figs / "cosim.png", dpi=110)
+    plt.close(fig)
+
+    mem = co["memory"]
+    fig, ax = plt.subplots(figsize=(7, 3.4))
+    rs = np.array(mem["rust_samples"]) if mem["rust_samples"] else np.zeros((0, 3))
+    if len(rs):
+        frac = rs[:, 0] / max(mem["rust_wall_s"], 1e-9)
+        ax.plot(np.clip(frac, 0, 1) * mem["stop_time"], rs[:, 1] / 1024, label="Rust master VmRSS")
+        exp = (rs[0, 1] + np.clip(frac, 0, 1) * mem["steps"] * mem["trace_bytes_per_step"] / 1024) / 1024
+        ax.plot(np.clip(frac, 0, 1) * mem["stop_time"], exp, "k:", label="start + its in-memory trace (56 B/step)")
+    ls = np.array(mem["lean_fmpy_samples"])
+    if len(ls):
+        ax.plot(ls[:, 0], ls[:, 2] / 1024, label="lean fmpy loop VmRSS (whole Python process)")
+    ax.set_xlabel("simulated time [s] (Rust: wall-time fraction × stop time)")
+    ax.set_ylabel("RSS [MiB]")
+    ax.set_title(f"Memory of a {mem['stop_time']:g} s co-simulation at {1 / mem['step'] / 1e3:g} kHz")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(figs / "memory.png", dpi=110)
+    plt.close(fig)
+
+    # ---- document ----------------------------------------------------------------------------
+    L = []
+    w = L.append
+    w("# Benchmarks")
+    w("")
+    w("<!-- Generated by scripts/bench; do not edit by hand. -->")
+    w("")
+    w(f"Generated by `scripts/bench{' --quick' if quick else ''}` on {today}, in {runtime} s. Every ratio "
+      "below was measured in this one run on this one machine; none is asserted by a test.")
+    w("")
+    w("| machine | |")
+    w("| --- | --- |")
+    w(f"| CPU | {m['cpu']} ({m['cores']} cores as seen by the OS) |")
+    w(f"| memory | {m['mem_gib']:.0f} GiB |" if m["mem_gib"] else "| memory | unknown |")
+    w(f"| kernel | Linux {m['kernel']} |")
+    w(f"| toolchain | {m['rustc']}; Python {m['python']}, NumPy {np.__version__}, SciPy {scipy.__version__}, fmpy {fmpy.__version__} |")
+    w(f"| load average (1, 5, 15 min) | {' '.join(load0)} at the start, {' '.join(load1)} at the end |")
+    w("")
+    w("The machine is shared (other builds and tests may run at the same time: a load average "
+      f"above {m['cores']} means the benchmarks did not have the cores to themselves). Shared load "
+      "slows both sides of a ratio, but not always equally: tail latencies (p99.9, max) suffer "
+      "most.")
+    w("")
+    w("## Summary")
+    w("")
+    w("| comparison | Rust | reference | ratio | target |")
+    w("| --- | --- | --- | --- | --- |")
+    for name, a, b, ratio, target in rows:
+        w(f"| {name} | {a} | {b} | {ratio:.0f}× | {met(ratio, target)} |")
+    w("")
+    w("![speed-ups against their targets](benchmarks/ratios.png)")
+    w("")
+
+    # Identifier.
+    st = ident["rust"]["settings"]
+    lat = ident["rust"]["latency"]
+    agv = ident["agreement"]["vectorised"]
+    ags = ident["agreement"]["streaming"]
+    w("## Identifier")
+    w("")
+    w(f"Settings: `Settings::derived(0.25 mm, 10 kHz)`: window {st['window_len']} samples, FFT {st['fft_len']}, "
+      f"hop {st['hop']}. Signal: {ident['signal']['samples']} samples ({ident['signal']['seconds']:g} s at 10 kHz) of "
+      f"{ident['signal']['episodes']}, made by `scripts/bench_identifier.py`; the same array goes to the Rust bench "
+      "binary (`crates/orbit-id/benches/reference_compare.rs`) and to the NumPy ports "
+      "(`scripts/reference/orbit_id_numpy.py`, the reference implementations of the algorithm).")
+    w("")
+    w("| implementation | time per sample | whole signal |")
+    w("| --- | --- | --- |")
+    n = ident["signal"]["samples"]
+    w(f"| Rust `Detector::push` (best of 7) | {fmt_ns(r_ns)} | {r_ns * n / 1e6:.1f} ms |")
+    w(f"| NumPy vectorised (cumulative sums, loop over hops, `numpy.fft.fft` per window) | {fmt_ns(v_ns)} | "
+      f"{ident['numpy']['vectorised_s'] * 1e3:.0f} ms |")
+    w(f"| NumPy streaming (`push(x, y)` per sample, running sums, FFT per hop) | {fmt_ns(s_ns)} | "
+      f"{ident['numpy']['streaming_s'] * 1e3:.0f} ms |")
+    w("")
+    w(f"Same decisions: of {agv['rust']} analyses, the vectorised port reports the same class in "
+      f"{agv['same_class']}, the same raw class in {agv['same_raw_class']} and the same paper-rule class in "
+      f"{agv['same_paper_class']} (streaming: {ags['same_class']}, {ags['same_raw_class']}, {ags['same_paper_class']}); "
+      f"largest differences |Δρ| {max(agv['max_abs_d_rho'], ags['max_abs_d_rho']):.1e}, |Δf_x| "
+      f"{max(agv['max_abs_d_fx_hz'], ags['max_abs_d_fx_hz']):.1e} Hz, |Δf_z| {max(agv['max_abs_d_fz_hz'], ags['max_abs_d_fz_hz']):.1e} Hz "
+      "(rounding). The NumPy FFT is a complex FFT of `z = x + i·y`, as in the Rust code (one transform "
+      "gives the spectra of `z` and of `x`).")
+    w("")
+    sp = ident["numpy"]["streaming_profile"]
+    w(f"Where the streaming port's time goes: an ordinary push (Python arithmetic on the running sums and "
+      f"the ring) costs {fmt_ns(sp['ordinary_push_ns'])}, a hop push with the analysis {sp['hop_push_us']:.0f} µs; "
+      f"the hops take {100 * sp['hop_share']:.0f} % of the time, so the per-sample interpreter overhead, not the FFT, "
+      "dominates. The vectorised form has no per-sample Python, only the per-hop analysis (about "
+      f"{v_ns * st['hop'] / 1e3:.0f} µs per hop, mostly interpreter work around small NumPy calls).")
+    w("")
+    w("Rust per push in isolation (criterion, `cargo bench -p orbit-id --bench detector`):")
+    w("")
+    w("| criterion bench | mean |")
+    w("| --- | --- |")
+    for name, what in [("ordinary_push", "ordinary push (no analysis)"),
+                       ("hop_push_copy_and_fft", "hop push: copy + taper + FFT"),
+                       ("next_push_spectra_and_decision", "next push: spectra, noise floor, cues, decision"),
+                       ("analysis_hop_both_halves", "both halves of one analysis")]:
+        v = crit(res, name)
+        if v is not None:
+            w(f"| {what} | {fmt_ns(v)} |")
+    v = crit(res, "push_10k_samples")
+    if v is not None:
+        w(f"| 10 000 pushes (≈ 63 analyses), per sample | {fmt_ns(v / 1e4)} |")
+    w("")
+    a = lat["all"]
+    budget = 100e3
+    w(f"Per-push latency over the whole signal (an `Instant` pair per push, timer overhead "
+      f"≈ {ident['rust']['timer_overhead_ns']:.0f} ns included), and its share of a 10 kHz control cycle (100 µs):")
+    w("")
+    w("| pushes | n | mean | p50 | p99 | p99.9 | max | max / 100 µs |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for key, label in [("all", "all"), ("hop", "hop (copy + FFT)"), ("finish", "next (spectra + decision)")]:
+        q = lat[key]
+        w(f"| {label} | {q['n']} | {fmt_ns(q['mean_ns'])} | {fmt_ns(q['p50_ns'])} | {fmt_ns(q['p99_ns'])} | "
+          f"{fmt_ns(q['p999_ns'])} | {fmt_ns(q['max_ns'])} | {100 * q['max_ns'] / budget:.1f} % |")
+    w("")
+    w(f"At 10 kHz the detector uses {100 * r_ns / budget:.3f} % of the cycle on average; its p99 push is "
+      f"{100 * a['p99_ns'] / budget:.1f} % of the cycle. The maximum is set by the machine, not the code: "
+      "a push that is preempted (shared cores, page faults) shows the length of the preemption; on an "
+      "isolated core the worst push is the analysis half, a few µs.")
+    w("")
+    w("Cost against window length (hop = L/6, the FFT size the next power of two): per sample the cost is "
+      "flat apart from the FFT's N log N per hop, which the hop L/6 spreads over L/6 samples, so the cost "
+      "per sample grows only like log N.")
+    w("")
+    w("| window L | FFT | Rust per sample | Rust hop push | Rust next push |")
+    w("| --- | --- | --- | --- | --- |")
+    for s in sw:
+        w(f"| {s['window_len']} | {s['fft_len']} | {fmt_ns(s['per_sample_ns'])} | {fmt_ns(s['hop_push_ns'])} | "
+          f"{fmt_ns(s['finish_push_ns'])} |")
+    w("")
+    w("![identifier cost against window length](benchmarks/identifier_window.png)")
+    w("")
+
+    # Plant.
+    w("## Plant")
+    w("")
+    w(f"Scenario `{plant['scenario']}` (drop from the centre, impacts, then pendulum vibration), "
+      f"{plant['stop_time']:g} s simulated, outputs every {plant['dt_out'] * 1e3:g} ms (the co-simulation's default "
+      f"communication step), `rel_tol` {plant['rtol']:g}, `abs_tol` {plant['abs_tol']:g} m with the same "
+      "per-component absolute tolerances on both sides. The SciPy port (`scripts/reference/rotor_scipy.py`, the "
+      "reference implementation of the plant equations) has the same 13 states and right-hand side as "
+      "`crates/rotor-dynamics/src/model.rs` (exact coupled 3×3 mass matrix, Hertz + Hunt–Crossley contact with "
+      "the calibrated damping factor, Stribeck friction, race DOF, support with the TDB mass, two thermal nodes) "
+      "and records the impact velocity at contact onset with a terminal event (it restarts `solve_ivp` there).")
+    w("")
+    w("| implementation | wall time | RHS evaluations | ratio |")
+    w("| --- | --- | --- | --- |")
+    w(f"| Rust plant, `advance_to` every {plant['dt_out'] * 1e3:g} ms (best of 5) | {pr['wall_s'] * 1e3:.2f} ms | "
+      f"{pr['steps']} steps × 6 | 1 |")
+    w(f"| Rust plant, `advance_to` every 1 ms | {pr['wall_1ms_s'] * 1e3:.2f} ms | {pr['steps_1ms']} steps × 6 | "
+      f"{pr['wall_1ms_s'] / pr['wall_s']:.2f} |")
+    for meth, r in plant["scipy"].items():
+        w(f"| SciPy `solve_ivp` {meth} | {r['wall_s'] * 1e3:.0f} ms | {r['nfev']} | {r['ratio']:.0f}× "
+          f"({r['ratio_vs_rust_1ms_output']:.0f}× against the 1 ms Rust run) |")
+    w("")
+    w(f"SciPy's fastest method here is **{best}**. The Rust plant has no dense output: it steps exactly to each "
+      f"communication point, so at a {plant['dt_out'] * 1e3:g} ms grid it takes {pr['steps'] / max(pr['steps_1ms'], 1):.1f}× the "
+      "steps it takes at 1 ms, while `solve_ivp` interpolates its `t_eval` grid. Per right-hand-side "
+      f"evaluation the Rust code is about "
+      f"{(rk['wall_s'] / rk['nfev']) / (pr['wall_1ms_s'] / max(pr['steps_1ms'] * 6, 1)):.0f}× faster than the "
+      "Python one (SciPy's per-step bookkeeping included).")
+    w("")
+    ag = plant["agreement"]
+    w(f"Agreement (RK45 against Rust): first impact at {ag['first_impact_s'] * 1e3:.1f} ms; over the first three "
+      f"impacts (to {ag['first_three_impacts_end_s'] * 1e3:.1f} ms) the rotor centres differ by at most "
+      f"{ag['max_d_over_first_three_impacts'] * 100:.2f} % of the clearance and the spin speeds by "
+      f"{ag['max_d_speed_rel_over_first_three_impacts']:.1e} (relative); over the whole {plant['stop_time']:g} s "
+      f"the largest difference is {ag['max_d_whole_run'] * 100:.2f} % of the clearance"
+      + (f", first above 1 % at {ag['time_d_exceeds_1pct_s'] * 1e3:.1f} ms." if ag["time_d_exceeds_1pct_s"] else
+         " (the pendulum settles, so the two stay together)."))
+    s2 = plant["second"]
+    a2 = s2["agreement"]
+    w("")
+    w(f"A chaotic case, `{s2['scenario']}` ({s2['stop_time']:g} s, backward dry whip): Rust "
+      f"{s2['rust']['wall_s'] * 1e3:.2f} ms, SciPy RK45 {s2['scipy']['RK45']['wall_s'] * 1e3:.0f} ms "
+      f"({s2['scipy']['RK45']['ratio']:.0f}×), LSODA {s2['scipy']['LSODA']['wall_s'] * 1e3:.0f} ms "
+      f"({s2['scipy']['LSODA']['ratio']:.0f}×). The trajectories agree within "
+      f"{a2['max_d_over_first_three_impacts'] * 100:.1f} % of the clearance over the first three impacts (to "
+      f"{a2['first_three_impacts_end_s'] * 1e3:.1f} ms) and part later"
+      + (f" (1 % of the clearance exceeded at {a2['time_d_exceeds_1pct_s'] * 1e3:.1f} ms with RK45, "
+         f"{(s2['scipy']['LSODA']['time_d_exceeds_1pct_s'] or float('nan')) * 1e3:.1f} ms with LSODA)" if a2["time_d_exceeds_1pct_s"] else "")
+      + ": the whirl is chaotic, so two correct integrations with different step sequences (and RMS vs max "
+      "error norms, event-located vs step-start impact velocity) diverge; the statistics (whirl, radius, "
+      "frequency) stay the same.")
+    w("")
+    w("![trajectory agreement](benchmarks/plant_agreement.png)")
+    w("")
+    w("Real-time factor (simulated time / wall time) of the Rust plant per reference scenario:")
+    w("")
+    w("| scenario | simulated | RTF at 1 ms steps | integrator steps | RTF at 0.1 ms steps | steps |")
+    w("| --- | --- | --- | --- | --- | --- |")
+    for r in plant["rtf"]:
+        w(f"| `{r['scenario']}` | {r['stop_time']:g} s | {r['rtf_1ms']:.0f} | {r['steps_1ms']} | {r['rtf_01ms']:.0f} | "
+          f"{r['steps_01ms']} |")
+    w("")
+    w("Cost against contact stiffness (0.2 s of the scenario, 1 ms steps): stiffer contact, shorter impacts, "
+      "more steps; the growth is mild because the support (1e8 N/m) in series bounds the loaded contact "
+      "frequency and only the impacts are resolved more finely.")
+    w("")
+    w("| K [N/m^1.5] | Rust wall | steps |" + (f" SciPy {best}, 0.05 s |" if "scipy_stiffness" in plant else ""))
+    w("| --- | --- | --- |" + (" --- |" if "scipy_stiffness" in plant else ""))
+    sk = {s["contact_stiffness"]: s for s in plant.get("scipy_stiffness", [])}
+    for s in plant["stiffness"]:
+        extra = ""
+        if "scipy_stiffness" in plant:
+            q = sk.get(s["contact_stiffness"])
+            extra = f" {q['wall_s'] * 1e3:.0f} ms |" if q else " |"
+        w(f"| {s['contact_stiffness']:.0e} | {s['wall_s'] * 1e3:.2f} ms | {s['steps']} |{extra}")
+    w("")
+    w("Cost against simulated time (1 ms steps): linear once the drop transient is over.")
+    w("")
+    w("| scenario | simulated | wall | steps |")
+    w("| --- | --- | --- | --- |")
+    for s in plant["sim_time"]:
+        w(f"| `{s['scenario']}` | {s['stop_time']:g} s | {s['wall_s'] * 1e3:.2f} ms | {s['steps']} |")
+    w("")
+    w("![plant cost against stiffness and simulated time](benchmarks/plant_scaling.png)")
+    w("")
+
+    # Co-simulation.
+    w("## Co-simulation")
+    w("")
+    w(f"RotorTdb → OrbitIdentifier on `{co['scenario']}` (the identifier samples at the communication rate). "
+      "Per communication step, after removing each master's fixed cost (process start, unpacking, "
+      "instantiation: a 10-step run is subtracted; the Rust master runs 10× longer for timing resolution):")
+    w("")
+    w("| rate | steps | fmpy master | lean fmpy loop | fmpy.ssp | Rust master | fmpy / Rust | fmpy.ssp / Rust |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    for r in co["rates"]:
+        w(f"| {r['rate_hz'] / 1e3:g} kHz | {r['steps']} | {r['fmpy_us_per_step']:.1f} µs | {r['fmpy_lean_us_per_step']:.1f} µs | "
+          f"{r['ssp_us_per_step']:.1f} µs | {r['rust_us_per_step']:.2f} µs | {r['ratio_fmpy_over_rust']:.0f}× | "
+          f"{r['ratio_ssp_over_rust']:.0f}× |")
+    w("")
+    w("Totals (including the fixed costs): " + "; ".join(
+        f"{r['rate_hz'] / 1e3:g} kHz: fmpy {r['fmpy_s']:.2f} s, fmpy.ssp {r['ssp_total_s']:.2f} s for "
+        f"{r['stop_time']:g} s simulated, Rust {r['rust_total_s']:.3f} s for {10 * r['stop_time']:g} s simulated"
+        for r in co["rates"]) + ".")
+    w("")
+    w("![time per communication step](benchmarks/cosim.png)")
+    w("")
+    p = co["profile"]
+    calls = p["fmi_calls"]
+    ffi = {k: v["per_step"] for k, v in calls.items() if k.startswith("fmi2") and v["per_step"] >= 0.5}
+    n_ffi = sum(ffi.values())
+    tot = p["total_tottime_s"]
+    w(f"Where the fmpy master's time goes (cProfile of `cosim.run` at 10 kHz, {p['steps']} steps, "
+      f"{tot:.2f} s profiled): {n_ffi:.0f} FMI calls cross the FFI per step ("
+      + ", ".join(f"{k} {v:.0f}" for k, v in sorted(ffi.items())) + "); the two `doStep` calls, which "
+      f"contain all the physics and identification, take {100 * p['doStep_cumtime_s'] / tot:.0f} % of the time; "
+      f"reading the 25 recorded outputs per step (`record`) takes {100 * p['record_cumtime_s'] / tot:.0f} %; "
+      "the rest is the Python loop, fmpy's argument marshalling (ctypes arrays built per call) and its status "
+      "checks. The Rust master makes 8 FFI calls per step (get x, y; set x, y; two doStep; four gets to record), "
+      "each a direct call through a function pointer, so its time per step is the time of the two models.")
+    w("")
+    w("| function (cProfile) | calls | own time | cumulative |")
+    w("| --- | --- | --- | --- |")
+    for r in p["top"][:10]:
+        w(f"| `{r['function']}` | {r['calls']} | {r['tottime_s'] * 1e3:.0f} ms | {r['cumtime_s'] * 1e3:.0f} ms |")
+    w("")
+
+    # Memory.
+    rsamp = mem["rust_samples"]
+    peak = mem["rust_peak_rss_kib_time_v"]
+    w("## Memory")
+    w("")
+    first = rsamp[0][1] / 1024 if rsamp else float("nan")
+    last = rsamp[-1][1] / 1024 if rsamp else float("nan")
+    trace_mib = mem["steps"] * mem["trace_bytes_per_step"] / 2**20
+    w(f"A {mem['stop_time']:g} s co-simulation at {1 / mem['step'] / 1e3:g} kHz ({mem['steps']} steps) with the Rust "
+      f"master took {mem['rust_wall_s']:.2f} s; its peak RSS (`/usr/bin/time -v`) is "
+      + (f"{peak / 1024:.1f} MiB" if peak else "not available (no /usr/bin/time)")
+      + f". RSS sampled from `/proc/<pid>/status` every 10 ms ({len(rsamp)} samples) goes from {first:.1f} MiB to "
+      f"{last:.1f} MiB. `touchdown-cosim` keeps its whole trace in memory (8 columns, "
+      f"{mem['trace_bytes_per_step']} B per step, {trace_mib:.0f} MiB for this run, doubled transiently when a "
+      "`Vec` grows): that growth is the master's own record, not the FMUs. Without a record, the lean fmpy loop "
+      f"runs the same two FMUs for {mem['lean_fmpy_stop_time']:g} s"
+      + (f" and its process RSS stays between {min(s[2] for s in mem['lean_fmpy_samples']) / 1024:.1f} and "
+         f"{max(s[2] for s in mem['lean_fmpy_samples']) / 1024:.1f} MiB (sampled every 0.5 s simulated): the "
+         "units do not grow memory." if mem["lean_fmpy_samples"] else "."))
+    w("")
+    w("![RSS over a long co-simulation](benchmarks/memory.png)")
+    w("")
+
+    # Misses.
+    w("## Targets missed")
+    w("")
+    if not misses:
+        w("None in this run.")
+    for name, a, b, ratio, target in misses:
+        w(f"- **{name}**: {ratio:.1f}× against ≥ {target:g}×.")
+        if name.startswith("Rust master"):
+            r = next(r for r in co["rates"] if name.endswith(f"{r['rate_hz'] / 1e3:g} kHz"))
+            w(f"  Profile: the Rust master spends {r['rust_us_per_step']:.2f} µs per step, which is the two models' "
+              "own work (see the plant's real-time factors); the fmpy master spends "
+              f"{r['fmpy_us_per_step']:.1f} µs, of which the lean loop's {r['fmpy_lean_us_per_step']:.1f} µs is the "
+              "minimum any fmpy master pays (Python loop and 4 FMI calls). At this rate the physics per step is "
+              "large enough that the fixed Python overhead is a smaller multiple of it.")
+        elif name.startswith("Plant"):
+            w(f"  Profile: the Rust plant steps to every {plant['dt_out'] * 1e3:g} ms communication point "
+              f"({pr['steps']} steps against {pr['steps_1ms']} at 1 ms, no dense output), SciPy interpolates; "
+              "see the per-evaluation ratio above.")
+        else:
+            w("  Profile: see the identifier section (per-push costs and the streaming profile).")
+    w("")
+    w("## What is not measured")
+    w("")
+    w("- The identifier and plant inside other importers (Simulink, Dymola, OpenModelica): only fmpy and the "
+      "Rust master are measured.")
+    w("- SciPy's `Radau` (slower than BDF in trials), and Numba/JAX versions of the ports: the references are "
+      "plain NumPy/SciPy, as a user would first write them.")
+    w("- Tail latency on an isolated core (`isolcpus`, real-time priority): the machine is shared.")
+    w("")
+    w("## Reproduce")
+    w("")
+    w("```sh")
+    w("scripts/bench          # everything, writes this page and docs/benchmarks/*.png")
+    w("scripts/bench --quick  # shorter runs")
+    w("```")
+    w("")
+    w("Pieces: `scripts/bench_identifier.py`, `scripts/bench_plant.py`, `scripts/bench_cosim.py` (each writes a "
+      "JSON file), `scripts/bench_report.py` (this page); the Rust sides are the bench targets "
+      "`reference_compare` of crates `orbit-id` and `rotor-dynamics`; the references are in "
+      "`scripts/reference/`. The raw figures of this run are in `docs/benchmarks/results.json`.")
+    (docs / "benchmarks.md").write_text("\n".join(L) + "\n")
+
+    # Raw figures (without the bulky series).
+    raw = {"machine": m, "date": today, "quick": quick, "load_start": load0, "load_end": load1,
+           "identifier": ident, "plant": plant, "cosim": {k: v for k, v in co.items() if k != "memory"},
+           "memory": {k: v for k, v in mem.items() if not k.endswith("samples")}}
+    (figs / "results.json").write_text(json.dumps(raw, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

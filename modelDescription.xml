@@ -69,35 +69,39 @@
       <Integer/></ScalarVariable>
     <!-- 16 --><ScalarVariable name="rejected_samples" valueReference="23" causality="output" variability="discrete" description="Samples ignored because x or y was not finite or absurdly large">
       <Integer/></ScalarVariable>
-    <!-- 17 --><ScalarVariable name="clearance" valueReference="100" causality="parameter" variability="fixed" description="Radial clearance of the touchdown bearing">
+    <!-- 17 --><ScalarVariable name="shortfall" valueReference="24" causality="output" variability="discrete" description="Mean shortfall of the radius below the clearance, mean(max(0, c - r))/c, noise corrected: 0 in permanent contact, depth times duration of the flights when bouncing">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 18 --><ScalarVariable name="clearance" valueReference="100" causality="parameter" variability="fixed" description="Radial clearance of the touchdown bearing">
       <Real start="0.25e-3" min="1e-6" max="0.1" unit="m"/></ScalarVariable>
-    <!-- 18 --><ScalarVariable name="sample_rate" valueReference="101" causality="parameter" variability="fixed" description="Rate at which the identifier samples its inputs, whatever the communication step">
+    <!-- 19 --><ScalarVariable name="sample_rate" valueReference="101" causality="parameter" variability="fixed" description="Rate at which the identifier samples its inputs, whatever the communication step">
       <Real start="10000" min="10" max="10e6" unit="Hz"/></ScalarVariable>
-    <!-- 19 --><ScalarVariable name="pendulum_frequency" valueReference="102" causality="parameter" variability="fixed" description="Expected pendulum frequency; 0 derives sqrt(g/clearance)/(2 pi)">
+    <!-- 20 --><ScalarVariable name="pendulum_frequency" valueReference="102" causality="parameter" variability="fixed" description="Expected pendulum frequency; 0 derives sqrt(g/clearance)/(2 pi)">
       <Real start="0" min="0" max="1e4" unit="Hz"/></ScalarVariable>
-    <!-- 20 --><ScalarVariable name="window_len" valueReference="103" causality="parameter" variability="fixed" description="Analysis window, samples; 0 derives four pendulum periods">
+    <!-- 21 --><ScalarVariable name="window_len" valueReference="103" causality="parameter" variability="fixed" description="Analysis window, samples; 0 derives three pendulum periods">
       <Integer start="0" min="0" max="1048576"/></ScalarVariable>
-    <!-- 21 --><ScalarVariable name="hop" valueReference="104" causality="parameter" variability="fixed" description="Samples between analyses; 0 derives window_len/4">
+    <!-- 22 --><ScalarVariable name="hop" valueReference="104" causality="parameter" variability="fixed" description="Samples between analyses; 0 derives window_len/6">
       <Integer start="0" min="0" max="1048576"/></ScalarVariable>
-    <!-- 22 --><ScalarVariable name="taper" valueReference="105" causality="parameter" variability="fixed" description="Taper before the FFT: 0 rectangular, 1 Hann">
+    <!-- 23 --><ScalarVariable name="taper" valueReference="105" causality="parameter" variability="fixed" description="Taper before the FFT: 0 rectangular, 1 Hann">
       <Integer start="1" min="0" max="1"/></ScalarVariable>
-    <!-- 23 --><ScalarVariable name="no_touchdown_ratio" valueReference="106" causality="parameter" variability="fixed" description="Mean radius ratio below which the rotor is taken as centred (no touchdown)">
+    <!-- 24 --><ScalarVariable name="no_touchdown_ratio" valueReference="106" causality="parameter" variability="fixed" description="Mean radius ratio below which the rotor is taken as centred (no touchdown)">
       <Real start="0.5" min="0" max="1" unit="1"/></ScalarVariable>
-    <!-- 24 --><ScalarVariable name="contact_ratio" valueReference="107" causality="parameter" variability="fixed" description="Mean radius ratio at and above which the rotor is in permanent contact; between no_touchdown_ratio and this: combined rub and bouncing">
+    <!-- 25 --><ScalarVariable name="contact_ratio" valueReference="107" causality="parameter" variability="fixed" description="Mean radius ratio at and above which the rotor is in permanent contact; between no_touchdown_ratio and this: combined rub and bouncing">
       <Real start="0.96" min="0" max="2" unit="1"/></ScalarVariable>
-    <!-- 25 --><ScalarVariable name="split_frequency" valueReference="108" causality="parameter" variability="fixed" description="Frequency separating pendulum (below) from full rub (above); 0 derives twice the pendulum frequency">
+    <!-- 26 --><ScalarVariable name="shortfall_ratio" valueReference="115" causality="parameter" variability="fixed" description="Mean radius shortfall ratio above which a rotor whose mean radius is near the clearance is still taken as bouncing (flights hidden by a soft support)">
+      <Real start="0.01" min="0" max="1" unit="1"/></ScalarVariable>
+    <!-- 27 --><ScalarVariable name="split_frequency" valueReference="108" causality="parameter" variability="fixed" description="Frequency separating pendulum (below) from full rub (above); 0 derives twice the pendulum frequency">
       <Real start="0" min="0" max="1e6" unit="Hz"/></ScalarVariable>
-    <!-- 26 --><ScalarVariable name="amplitude_split" valueReference="109" causality="parameter" variability="fixed" description="Horizontal amplitude ratio separating pendulum (below) from full rub (above)">
-      <Real start="0.7071067811865476" min="0" max="2" unit="1"/></ScalarVariable>
-    <!-- 27 --><ScalarVariable name="centroid_split" valueReference="110" causality="parameter" variability="fixed" description="Orbit-centre ratio below which the orbit is centred (full rub)">
+    <!-- 28 --><ScalarVariable name="amplitude_split" valueReference="109" causality="parameter" variability="fixed" description="Horizontal amplitude ratio separating pendulum (below) from full rub (above)">
+      <Real start="0.8660254037844386" min="0" max="2" unit="1"/></ScalarVariable>
+    <!-- 29 --><ScalarVariable name="centroid_split" valueReference="110" causality="parameter" variability="fixed" description="Orbit-centre ratio below which the orbit is centred (full rub)">
       <Real start="0.236" min="0" max="2" unit="1"/></ScalarVariable>
-    <!-- 28 --><ScalarVariable name="peak_threshold" valueReference="111" causality="parameter" variability="fixed" description="Power ratio over the noise floor a spectral line must exceed; 0 derives ln(N/1e-3)">
+    <!-- 30 --><ScalarVariable name="peak_threshold" valueReference="111" causality="parameter" variability="fixed" description="Power ratio over the noise floor a spectral line must exceed; 0 derives ln(N/1e-3)">
       <Real start="0" min="0" max="1e6" unit="1"/></ScalarVariable>
-    <!-- 29 --><ScalarVariable name="min_line_amplitude" valueReference="112" causality="parameter" variability="fixed" description="Smallest amplitude of a spectral line that counts; 0 derives 1e-3 clearance">
+    <!-- 31 --><ScalarVariable name="min_line_amplitude" valueReference="112" causality="parameter" variability="fixed" description="Smallest amplitude of a spectral line that counts; 0 derives 1e-3 clearance">
       <Real start="0" min="0" max="1" unit="m"/></ScalarVariable>
-    <!-- 30 --><ScalarVariable name="hysteresis" valueReference="113" causality="parameter" variability="fixed" description="Consecutive analyses a new class must win before it is reported">
-      <Integer start="3" min="1" max="1000"/></ScalarVariable>
-    <!-- 31 --><ScalarVariable name="input_interpolation" valueReference="114" causality="parameter" variability="fixed" description="How samples between communication points are formed: 0 hold the inputs of the current communication point, 1 interpolate linearly between the last two communication points (one communication step of delay)">
+    <!-- 32 --><ScalarVariable name="hysteresis" valueReference="113" causality="parameter" variability="fixed" description="Consecutive analyses a new class must win before it is reported">
+      <Integer start="2" min="1" max="1000"/></ScalarVariable>
+    <!-- 33 --><ScalarVariable name="input_interpolation" valueReference="114" causality="parameter" variability="fixed" description="How samples between communication points are formed: 0 hold the inputs of the current communication point, 1 interpolate linearly between the last two communication points (one communication step of delay)">
       <Integer start="0" min="0" max="1"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -116,6 +120,7 @@
       <Unknown index="14"/>
       <Unknown index="15"/>
       <Unknown index="16"/>
+      <Unknown index="17"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -132,6 +137,7 @@
       <Unknown index="14"/>
       <Unknown index="15"/>
       <Unknown index="16"/>
+      <Unknown index="17"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

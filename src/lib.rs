@@ -87,6 +87,7 @@ pub fn settings_from(vars: &Variables) -> Result<Settings, String> {
     })?;
     s.no_touchdown_ratio = vars.no_touchdown_ratio;
     s.contact_ratio = vars.contact_ratio;
+    s.shortfall_ratio = vars.shortfall_ratio;
     if vars.split_frequency > 0.0 {
         s.split_frequency = vars.split_frequency;
     }
@@ -119,6 +120,7 @@ fn write_outputs(vars: &mut Variables, d: &Decision, det: &Detector) {
     vars.paper_class = d.paper_class.code();
     vars.horizontal_amplitude_ratio = d.horizontal_amplitude_ratio;
     vars.centroid_ratio = d.centroid_ratio;
+    vars.shortfall = d.shortfall_ratio;
     vars.noise_std = d.noise_std;
     vars.full_rub_score = d.full_rub_score;
     vars.analyses = i32::try_from(d.analyses).unwrap_or(i32::MAX);
@@ -231,4 +233,42 @@ fmu_export::export_fmu!(OrbitIdentifier);
 /// The class an output code stands for (for users of the crate's Rust API).
 pub fn class_of(code: i32) -> Option<OrbitClass> {
     OrbitClass::from_code(code)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmu_export::Causality;
+
+    /// The XML's start values give exactly the detector's physics-derived defaults, and every
+    /// detector setting is an FMU parameter of the same name.
+    #[test]
+    fn xml_defaults_are_the_detector_defaults() {
+        let vars = Variables::default();
+        let derived = Settings::derived(vars.clearance, vars.sample_rate);
+        assert_eq!(settings_from(&vars).unwrap(), derived);
+        let fields = serde_json::to_value(&derived).unwrap();
+        for name in fields.as_object().unwrap().keys() {
+            let v = model_description::MODEL_INFO
+                .by_name(name)
+                .unwrap_or_else(|| panic!("setting `{name}` is not in modelDescription.xml"));
+            assert_eq!(v.causality, Causality::Parameter, "{name}");
+        }
+    }
+
+    #[test]
+    fn overrides_replace_derived_values() {
+        let mut vars = Variables::default();
+        vars.window_len = 2000;
+        vars.pendulum_frequency = 20.0;
+        vars.split_frequency = 55.0;
+        let s = settings_from(&vars).unwrap();
+        assert_eq!(s.window_len, 2000);
+        assert_eq!(s.hop, 2000 / 6);
+        assert_eq!(s.pendulum_frequency, 20.0);
+        assert_eq!(s.split_frequency, 55.0);
+        vars.hop = 5000;
+        let e = settings_from(&vars).unwrap_err();
+        assert!(e.contains("hop"), "{e}");
+    }
 }

@@ -196,14 +196,12 @@ impl Settings {
         } else {
             MIN_WINDOW
         };
-        let hop = (window_len / 6).max(1);
-        let fft_len = window_len.next_power_of_two();
         Settings {
             clearance,
             sample_rate,
             pendulum_frequency,
-            window_len,
-            hop,
+            window_len: 0,
+            hop: 0,
             taper: Taper::Hann,
             no_touchdown_ratio: 0.5,
             contact_ratio: 0.96,
@@ -211,10 +209,11 @@ impl Settings {
             split_frequency: SPLIT_OVER_PENDULUM * pendulum_frequency,
             amplitude_split: 0.75f64.sqrt(),
             centroid_split: 0.236,
-            peak_threshold: (fft_len as f64 / LINE_FALSE_ALARM).ln(),
+            peak_threshold: 0.0,
             min_line_amplitude: 1e-3 * clearance,
             hysteresis: 2,
         }
+        .with_window_len(window_len)
     }
 
     /// The same settings with another window length (samples): the hop and the line threshold,
@@ -222,7 +221,8 @@ impl Settings {
     pub fn with_window_len(mut self, window_len: usize) -> Settings {
         self.window_len = window_len;
         self.hop = (window_len / 6).max(1);
-        self.peak_threshold = (window_len.next_power_of_two() as f64 / LINE_FALSE_ALARM).ln();
+        self.peak_threshold =
+            (window_len.max(1).next_power_of_two() as f64 / LINE_FALSE_ALARM).ln();
         self
     }
 

@@ -13,8 +13,9 @@ Definitions used throughout (also stated in the generated document):
   response before a window of it has been seen);
 - SNR: 10 log10(P_s / sigma^2) with P_s = c^2 / 2, the power per axis of the displacement of a
   rotor on its bearing (|x + i y| = c), sigma the noise standard deviation per axis;
-- latency: for every stretch of constant truth lasting at least 0.1 s, the time from its start
-  to the first instant after which the identified class equals it until the stretch ends.
+- latency: for every established response (a stretch of constant truth lasting two analysis
+  windows or more), the time from its start (from the drop for the first one) to the instant
+  after which the identified class equals it until the stretch ends.
 """
 from __future__ import annotations
 
@@ -51,23 +52,39 @@ def scored_mask(t: np.ndarray, truth: np.ndarray, warmup: float, grace: float) -
     return mask
 
 
-def latencies(t: np.ndarray, truth: np.ndarray, ident: np.ndarray, min_len: float = 0.1):
-    """(start, class, latency or None) for every stretch of constant truth >= min_len."""
+def latencies(t: np.ndarray, truth: np.ndarray, ident: np.ndarray, window: float):
+    """Detection latency of every established response.
+
+    A stretch of constant truth lasting at least two analysis windows is an established
+    response; its latency runs from its start (from the drop, t = 0, for the first one) to the
+    instant after which the identified class equals it until the stretch ends (None: never).
+    Shorter stretches are transients (the first impacts before a response settles); they are
+    returned with latency "transient"."""
     out = []
     edges = np.flatnonzero(truth[1:] != truth[:-1]) + 1
     starts = np.r_[0, edges]
     ends = np.r_[edges, len(t)]
+    first = True
     for s, e in zip(starts, ends):
-        if t[e - 1] - t[s] < min_len or truth[s] == 0:
+        if truth[s] == 0:
             continue
+        if t[e - 1] - t[s] < 2 * window:
+            out.append((t[s], int(truth[s]), "transient"))
+            continue
+        origin = 0 if first else s
+        first = False
         wrong = np.flatnonzero(ident[s:e] != truth[s])
         if len(wrong) == 0:
-            lat = 0.0
+            settled = s
+            # Already right at the start of the stretch: when did it become right?
+            while settled > origin and ident[settled - 1] == truth[s]:
+                settled -= 1
         elif wrong[-1] == e - s - 1:
-            lat = None  # never settled on the right class within the stretch
+            out.append((t[origin], int(truth[s]), None))
+            continue
         else:
-            lat = t[s + wrong[-1] + 1] - t[s]
-        out.append((t[s], int(truth[s]), lat))
+            settled = s + wrong[-1] + 1
+        out.append((t[origin], int(truth[s]), t[settled] - t[origin]))
     return out
 
 
@@ -128,7 +145,7 @@ def main() -> int:
         rows_clean.append((n, accuracy(r, "orbit_class", a.warmup, grace[n]),
                            accuracy(r, "raw_class", a.warmup, grace[n]),
                            accuracy(r, "paper_class", a.warmup, grace[n]),
-                           latencies(r["time"], r["orbit_truth"], r["orbit_class"])))
+                           latencies(r["time"], r["orbit_truth"], r["orbit_class"], grace[n])))
     noisy = {}  # (name, snr) -> (identifier mean, min over seeds, paper mean)
     for n in names:
         for s in snrs:
@@ -200,8 +217,10 @@ def main() -> int:
           "analysis window after every change of the truth. *SNR*: 10·log10(P_s/σ²) with "
           "P_s = c²/2, the power per axis of the displacement of a rotor on its bearing, σ the "
           "white Gaussian noise standard deviation per axis (`sensor_noise_std` of RotorTdb). "
-          "*Latency*: for every stretch of constant truth of at least 0.1 s, the time from its "
-          "start to the instant after which the identified class equals it until the stretch ends. "
+          "*Latency*: for every established response (a stretch of constant truth lasting two "
+          "analysis windows or more), the time from its start — from the drop for the first one — "
+          "to the instant after which the identified class equals it until the stretch ends; "
+          "shorter stretches (the first impacts before a response settles) are transients. "
           "*Paper rule*: the source paper's method alone on the same window — mean radial "
           "displacement against the clearance, then the dominant frequency of `x` "
           "(`paper_class`, not debounced); *raw*: the full identifier on one analysis, not "
@@ -209,9 +228,15 @@ def main() -> int:
           "## Noise-free", "",
           "| scenario | purpose | identifier | raw | paper rule | latency per truth stretch |",
           "| --- | --- | --- | --- | --- | --- |"]
+    def show(lat):
+        if lat is None:
+            return "never"
+        if lat == "transient":
+            return "transient, shorter than two windows"
+        return f"{1e3 * lat:.0f} ms"
+
     for n, acc, raw, pap, lats in rows_clean:
-        lat = "; ".join(f"{NAMES[k]} from {s:.2f} s: " + ("never" if l is None else f"{1e3 * l:.0f} ms")
-                        for s, k, l in lats)
+        lat = "; ".join(f"{NAMES[k]} (from {s:.2f} s): {show(l)}" for s, k, l in lats)
         md.append(f"| {n} | {entries[n]['purpose']} | {100 * acc:.1f} % | {100 * raw:.1f} % | "
                   f"{100 * pap:.1f} % | {lat} |")
     md += ["", "Two analysis windows are "
@@ -239,9 +264,13 @@ def main() -> int:
                   f"mean {100 * np.mean([noisy[(n, 0)][0] for n in names]):.1f} % (no target; stated)")
     worst_clean = min(r[1] for r in rows_clean)
     md.append(f"- noise-free: worst scenario {100 * worst_clean:.1f} %")
-    lat_all = [l for r in rows_clean for (_, _, l) in r[4]]
-    md.append(f"- latency: {'all' if all(l is not None for l in lat_all) else 'not all'} truth stretches "
-              "identified; longest " + (f"{1e3 * max(l for l in lat_all if l is not None):.0f} ms" if any(l is not None for l in lat_all) else "n/a"))
+    est = [(n, l) for n, *_, lats in rows_clean for (_, _, l) in lats if l != "transient"]
+    missed = [n for n, l in est if l is None]
+    worst = max((l / (2 * grace[n]), n, l) for n, l in est if l is not None)
+    md.append(f"- latency: {len(est) - len(missed)} of {len(est)} established responses identified"
+              + (f" (never: {', '.join(missed)})" if missed else "")
+              + f"; the slowest {1e3 * worst[2]:.0f} ms in {worst[1]}, {worst[0]:.2f} of its two-window target "
+              + ("(met)" if worst[0] <= 1 and not missed else "(MISSED)"))
     md.append("")
     (a.out / "validation.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))

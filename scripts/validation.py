@@ -8,9 +8,10 @@ sensor noise, the paper's rule against the full identifier, and detection latenc
 
 Definitions used throughout (also stated in the generated document):
 - accuracy: the share of communication points where the identified class equals the plant's
-  orbit_truth, counted after the warm-up (the first `warmup` seconds) and outside a grace period
-  of one analysis window after every change of the truth (the identifier cannot know a new
-  response before a window of it has been seen);
+  orbit_truth, counted after the warm-up (the first `warmup` seconds) and away from every
+  change of the truth: from one truth window (0.1 s) before it, since the truth is itself a
+  trailing-window estimate, to one analysis window after it, since the identifier cannot know a
+  new response before a window of it has been seen;
 - SNR: 10 log10(P_s / sigma^2) with P_s = c^2 / 2, the power per axis of the displacement of a
   rotor on its bearing (|x + i y| = c), sigma the noise standard deviation per axis;
 - latency: for every established response (a stretch of constant truth lasting two analysis
@@ -44,11 +45,17 @@ def window_seconds(clearance: float, fs: float = 1 / STEP) -> float:
     return np.ceil(3 * fs / fp) / fs
 
 
+TRUTH_WINDOW = 0.1  # RotorTdb's default truth_window [s]; no scenario changes it
+
+
 def scored_mask(t: np.ndarray, truth: np.ndarray, warmup: float, grace: float) -> np.ndarray:
+    """Points that count: after the warm-up and away from changes of the truth, from one truth
+    window before a change (the truth is a trailing-window estimate and changes late) to one
+    analysis window after it (the identifier needs a window of the new response)."""
     mask = t >= warmup
     changes = t[1:][truth[1:] != truth[:-1]]
     for tc in changes:
-        mask &= ~((t >= tc) & (t < tc + grace))
+        mask &= ~((t >= tc - TRUTH_WINDOW) & (t < tc + grace))
     return mask
 
 
@@ -213,8 +220,9 @@ def main() -> int:
           "Do not edit by hand.", "",
           "**Definitions.** *Accuracy*: share of communication points where the identified class "
           "equals the plant's `orbit_truth` (decided from the plant's contact physics, never from "
-          f"spectra), counted after the first {a.warmup:g} s and outside a grace period of one "
-          "analysis window after every change of the truth. *SNR*: 10·log10(P_s/σ²) with "
+          f"spectra), counted after the first {a.warmup:g} s and away from every change of the truth "
+          f"(from one truth window, {TRUTH_WINDOW:g} s, before it — the truth is itself a trailing-window "
+          "estimate — to one analysis window after it). *SNR*: 10·log10(P_s/σ²) with "
           "P_s = c²/2, the power per axis of the displacement of a rotor on its bearing, σ the "
           "white Gaussian noise standard deviation per axis (`sensor_noise_std` of RotorTdb). "
           "*Latency*: for every established response (a stretch of constant truth lasting two "

@@ -117,28 +117,30 @@ def main() -> int:
     quick = "--quick" in sys.argv
     values, entry = cosim.load_scenario(SCENARIO)
     clearance = entry["identifier_clearance"]
-    rates = {1e3: 1.0, 1e4: 0.5, 1e5: 0.1} if not quick else {1e3: 0.5, 1e4: 0.2, 1e5: 0.03}
+    rates = {1e3: 2.0, 1e4: 1.0, 1e5: 0.2} if not quick else {1e3: 0.5, 1e4: 0.2, 1e5: 0.03}
     results = []
     with tempfile.TemporaryDirectory() as tmp:
         for rate, stop in rates.items():
             step = 1.0 / rate
             n = int(round(stop / step))
             row = {"rate_hz": rate, "step_s": step, "stop_time": stop, "steps": n}
-            res = cosim.run(values, clearance, stop, step)
-            row["fmpy_s"] = res.wall_time
-            row["fmpy_lean_s"], _ = lean_fmpy(values, clearance, stop, step)
+            reps = 2 if quick else 3
+            row["fmpy_s"] = min(cosim.run(values, clearance, stop, step).wall_time for _ in range(reps))
+            row["fmpy_lean_s"] = min(lean_fmpy(values, clearance, stop, step)[0] for _ in range(reps))
             # The Rust master runs 10 times as long (for timing resolution), scaled back to n steps.
             long_, short = rust_master(binary, 10 * stop, step), rust_master(binary, 10 * step, step)
             row["rust_total_s"] = long_
             row["rust_s"] = max(long_ - short, 1e-9) * n / (10 * n - 10)
             ssp = Path(tmp) / f"{SCENARIO}_{int(rate)}.ssp"
             build_ssp.build(SCENARIO, ssp, step)
-            t0 = time.perf_counter()
-            build_ssp.simulate(ssp, stop, step)
-            ssp_long = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            build_ssp.simulate(ssp, 10 * step, step)
-            ssp_short = time.perf_counter() - t0
+            ssp_long = ssp_short = float("inf")
+            for _ in range(reps):
+                t0 = time.perf_counter()
+                build_ssp.simulate(ssp, stop, step)
+                ssp_long = min(ssp_long, time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                build_ssp.simulate(ssp, 10 * step, step)
+                ssp_short = min(ssp_short, time.perf_counter() - t0)
             row["ssp_total_s"] = ssp_long
             row["ssp_s"] = max(ssp_long - ssp_short, 1e-9) * n / (n - 10)
             for k in ("fmpy", "fmpy_lean", "rust", "ssp"):

@@ -78,7 +78,7 @@ def compare(rust: list, py: list) -> dict:
 def main() -> int:
     rust_bin, out_path = sys.argv[1], Path(sys.argv[2])
     quick = "--quick" in sys.argv
-    seconds = 6.0 if quick else 30.0
+    seconds = 6.0 if quick else 60.0
     windows = [256, 512, 952, 2048, 4096, 8192, 16384] + ([] if quick else [65536])
     py_windows = [256, 952, 4096, 16384]
     x, y = make_signal(seconds)

@@ -54,7 +54,7 @@ def agreement(t, rust, py, clearance, pen) -> dict:
 def main() -> int:
     rust_bin, out_path = sys.argv[1], Path(sys.argv[2])
     quick = "--quick" in sys.argv
-    t_cmp = 0.1 if quick else 0.3
+    t_cmp = 0.1 if quick else 1.0
     stiff = [2e9, 6e9, 2e10, 6e10, 2e11, 6e11]
     times = [0.1, 0.3, 1.0] + ([] if quick else [3.0])
     with tempfile.TemporaryDirectory() as tmp:
@@ -101,7 +101,7 @@ def main() -> int:
         out["scipy_stiffness"] = sweep
     # A second, harder scenario: backward dry whip (chaotic; the trajectories part early).
     second = "full_rub_seized_race"
-    t2 = 0.05 if quick else 0.1
+    t2 = 0.05 if quick else 0.2
     with tempfile.TemporaryDirectory() as tmp:
         rj = Path(tmp) / "plant2.json"
         subprocess.run([rust_bin, str(rj), second, repr(t2), repr(DT_OUT), "", "", "3"], check=True)

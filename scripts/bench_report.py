@@ -41,11 +41,13 @@ def machine() -> dict:
             "kernel": platform.release(), "rustc": cmd("rustc", "--version"), "python": platform.python_version()}
 
 
-def crit(results: Path, name: str) -> float | None:
+def crit(results: Path, name: str) -> tuple[float, float] | None:
+    """Criterion's (mean, median) of one bench [ns]."""
     f = results / "criterion-detector" / name / "new" / "estimates.json"
     if not f.exists():
         return None
-    return json.loads(f.read_text())["mean"]["point_estimate"]
+    e = json.loads(f.read_text())
+    return e["mean"]["point_estimate"], e["median"]["point_estimate"]
 
 
 def fmt_ns(v: float) -> str:
@@ -99,7 +101,7 @@ def main() -> int:
 
     # ---- plots -----------------------------------------------------------------------------
     fig, ax = plt.subplots(figsize=(8, 3.8))
-    labels = ["id vs NumPy\nvectorised", "id vs NumPy\nstreaming", "plant vs\nRK45", f"plant vs\n{best}"] + [
+    labels = ["id vs NumPy\nvectorised", "id vs NumPy\nstreaming", "plant vs\nRK45", f"plant vs\n{best} (best)"] + [
         f"master\n{r['rate_hz'] / 1e3:g} kHz" for r in co["rates"]]
     vals = [row[3] for row in rows]
     tg = [row[4] for row in rows]
@@ -195,23 +197,37 @@ def main() -> int:
     plt.close(fig)
 
     mem = co["memory"]
-    fig, ax = plt.subplots(figsize=(7, 3.4))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.4))
     rs = np.array(mem["rust_samples"]) if mem["rust_samples"] else np.zeros((0, 3))
     if len(rs):
-        frac = rs[:, 0] / max(mem["rust_wall_s"], 1e-9)
-        ax.plot(np.clip(frac, 0, 1) * mem["stop_time"], rs[:, 1] / 1024, label="Rust master VmRSS")
-        exp = (rs[0, 1] + np.clip(frac, 0, 1) * mem["steps"] * mem["trace_bytes_per_step"] / 1024) / 1024
-        ax.plot(np.clip(frac, 0, 1) * mem["stop_time"], exp, "k:", label="start + its in-memory trace (56 B/step)")
+        frac = np.clip(rs[:, 0] / max(mem["rust_wall_s"], 1e-9), 0, 1)
+        trace = frac * mem["steps"] * mem["trace_bytes_per_step"] / 1024
+        a1.plot(frac * mem["stop_time"], rs[:, 1] / 1024, label="VmRSS")
+        a1.plot(frac * mem["stop_time"], (rs[:, 1] - trace) / 1024, label="VmRSS − its trace (56 B/step)")
+    a1.set_xlabel("simulated time [s] (≈ wall-time fraction × stop time)")
+    a1.set_ylabel("RSS [MiB]")
+    a1.set_ylim(bottom=0)
+    a1.set_title("Rust master (touchdown-cosim)")
+    a1.legend(fontsize=7)
     ls = np.array(mem["lean_fmpy_samples"])
     if len(ls):
-        ax.plot(ls[:, 0], ls[:, 2] / 1024, label="lean fmpy loop VmRSS (whole Python process)")
-    ax.set_xlabel("simulated time [s] (Rust: wall-time fraction × stop time)")
-    ax.set_ylabel("RSS [MiB]")
-    ax.set_title(f"Memory of a {mem['stop_time']:g} s co-simulation at {1 / mem['step'] / 1e3:g} kHz")
-    ax.legend(fontsize=7)
+        a2.plot(ls[:, 0], ls[:, 2] / 1024, label="VmRSS of the Python process")
+    a2.set_ylim(bottom=0)
+    a2.set_xlabel("simulated time [s]")
+    a2.set_title("lean fmpy loop, no record")
+    a2.legend(fontsize=7)
+    fig.suptitle(f"Memory of a {mem['stop_time']:g} s co-simulation at {1 / mem['step'] / 1e3:g} kHz", fontsize=10)
     fig.tight_layout()
     fig.savefig(figs / "memory.png", dpi=110)
     plt.close(fig)
+
+    def plant_alone(rate: float) -> float | None:
+        """µs of plant integration per communication step at `rate`, from the RTF table."""
+        r = next((r for r in plant["rtf"] if r["scenario"] == co["scenario"]), None)
+        if r is None:
+            return None
+        key = {1e3: "rtf_1ms", 1e4: "rtf_01ms"}.get(rate)
+        return 1e6 / (r[key] * rate) if key else None
 
     # ---- document ----------------------------------------------------------------------------
     L = []
@@ -285,18 +301,20 @@ def main() -> int:
     w("")
     w("Rust per push in isolation (criterion, `cargo bench -p orbit-id --bench detector`):")
     w("")
-    w("| criterion bench | mean |")
-    w("| --- | --- |")
+    w("| criterion bench | mean | median |")
+    w("| --- | --- | --- |")
     for name, what in [("ordinary_push", "ordinary push (no analysis)"),
                        ("hop_push_copy_and_fft", "hop push: copy + taper + FFT"),
                        ("next_push_spectra_and_decision", "next push: spectra, noise floor, cues, decision"),
                        ("analysis_hop_both_halves", "both halves of one analysis")]:
         v = crit(res, name)
         if v is not None:
-            w(f"| {what} | {fmt_ns(v)} |")
+            w(f"| {what} | {fmt_ns(v[0])} | {fmt_ns(v[1])} |")
     v = crit(res, "push_10k_samples")
     if v is not None:
-        w(f"| 10 000 pushes (≈ 63 analyses), per sample | {fmt_ns(v / 1e4)} |")
+        w(f"| 10 000 pushes (≈ 63 analyses), per sample | {fmt_ns(v[0] / 1e4)} | {fmt_ns(v[1] / 1e4)} |")
+    w("")
+    w("Under shared load the means carry the preempted iterations; the medians are the typical cost.")
     w("")
     a = lat["all"]
     budget = 100e3
@@ -340,12 +358,11 @@ def main() -> int:
       "the calibrated damping factor, Stribeck friction, race DOF, support with the TDB mass, two thermal nodes) "
       "and records the impact velocity at contact onset with a terminal event (it restarts `solve_ivp` there).")
     w("")
-    w("| implementation | wall time | RHS evaluations | ratio |")
+    w("| implementation | wall time | RHS evaluations | SciPy / Rust |")
     w("| --- | --- | --- | --- |")
     w(f"| Rust plant, `advance_to` every {plant['dt_out'] * 1e3:g} ms (best of 5) | {pr['wall_s'] * 1e3:.2f} ms | "
-      f"{pr['steps']} steps × 6 | 1 |")
-    w(f"| Rust plant, `advance_to` every 1 ms | {pr['wall_1ms_s'] * 1e3:.2f} ms | {pr['steps_1ms']} steps × 6 | "
-      f"{pr['wall_1ms_s'] / pr['wall_s']:.2f} |")
+      f"{pr['steps']} steps × 6 | |")
+    w(f"| Rust plant, `advance_to` every 1 ms | {pr['wall_1ms_s'] * 1e3:.2f} ms | {pr['steps_1ms']} steps × 6 | |")
     for meth, r in plant["scipy"].items():
         w(f"| SciPy `solve_ivp` {meth} | {r['wall_s'] * 1e3:.0f} ms | {r['nfev']} | {r['ratio']:.0f}× "
           f"({r['ratio_vs_rust_1ms_output']:.0f}× against the 1 ms Rust run) |")
@@ -421,12 +438,16 @@ def main() -> int:
       "Per communication step, after removing each master's fixed cost (process start, unpacking, "
       "instantiation: a 10-step run is subtracted; the Rust master runs 10× longer for timing resolution):")
     w("")
-    w("| rate | steps | fmpy master | lean fmpy loop | fmpy.ssp | Rust master | fmpy / Rust | fmpy.ssp / Rust |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("| rate | steps | fmpy master | lean fmpy loop | fmpy.ssp | Rust master | plant alone | fmpy / Rust | fmpy.ssp / Rust |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in co["rates"]:
+        pa = plant_alone(r["rate_hz"])
         w(f"| {r['rate_hz'] / 1e3:g} kHz | {r['steps']} | {r['fmpy_us_per_step']:.1f} µs | {r['fmpy_lean_us_per_step']:.1f} µs | "
-          f"{r['ssp_us_per_step']:.1f} µs | {r['rust_us_per_step']:.2f} µs | {r['ratio_fmpy_over_rust']:.0f}× | "
-          f"{r['ratio_ssp_over_rust']:.0f}× |")
+          f"{r['ssp_us_per_step']:.1f} µs | {r['rust_us_per_step']:.2f} µs | {f'{pa:.2f} µs' if pa else '–'} | "
+          f"{r['ratio_fmpy_over_rust']:.0f}× | {r['ratio_ssp_over_rust']:.0f}× |")
+    w("")
+    w("*plant alone*: the Rust plant's own integration per communication step of the same scenario, from its "
+      "real-time factor at that step (Plant section), without FMI, identifier or master.")
     w("")
     w("Totals (including the fixed costs): " + "; ".join(
         f"{r['rate_hz'] / 1e3:g} kHz: fmpy {r['fmpy_s']:.2f} s, fmpy.ssp {r['ssp_total_s']:.2f} s for "
@@ -447,7 +468,8 @@ def main() -> int:
       f"reading the 25 recorded outputs per step (`record`) takes {100 * p['record_cumtime_s'] / tot:.0f} %; "
       "the rest is the Python loop, fmpy's argument marshalling (ctypes arrays built per call) and its status "
       "checks. The Rust master makes 8 FFI calls per step (get x, y; set x, y; two doStep; four gets to record), "
-      "each a direct call through a function pointer, so its time per step is the time of the two models.")
+      "each a direct call through a function pointer, so its time per step is close to the plant's own "
+      "integration time (column *plant alone*).")
     w("")
     w("| function (cProfile) | calls | own time | cumulative |")
     w("| --- | --- | --- | --- |")
@@ -460,14 +482,19 @@ def main() -> int:
     peak = mem["rust_peak_rss_kib_time_v"]
     w("## Memory")
     w("")
-    first = rsamp[0][1] / 1024 if rsamp else float("nan")
-    last = rsamp[-1][1] / 1024 if rsamp else float("nan")
+    # Skip the samples of the process start (before the FMUs are loaded).
+    settled = [q for q in rsamp if q[0] >= 0.1 * mem["rust_wall_s"]] or rsamp
+    first = settled[0][1] / 1024 if settled else float("nan")
+    last = settled[-1][1] / 1024 if settled else float("nan")
+    net = [(q[1] - q[0] / max(mem["rust_wall_s"], 1e-9) * mem["steps"] * mem["trace_bytes_per_step"] / 1024) / 1024
+           for q in settled]
     trace_mib = mem["steps"] * mem["trace_bytes_per_step"] / 2**20
     w(f"A {mem['stop_time']:g} s co-simulation at {1 / mem['step'] / 1e3:g} kHz ({mem['steps']} steps) with the Rust "
       f"master took {mem['rust_wall_s']:.2f} s; its peak RSS (`/usr/bin/time -v`) is "
       + (f"{peak / 1024:.1f} MiB" if peak else "not available (no /usr/bin/time)")
-      + f". RSS sampled from `/proc/<pid>/status` every 10 ms ({len(rsamp)} samples) goes from {first:.1f} MiB to "
-      f"{last:.1f} MiB. `touchdown-cosim` keeps its whole trace in memory (8 columns, "
+      + f". RSS sampled from `/proc/<pid>/status` every 10 ms ({len(rsamp)} samples) goes from {first:.1f} MiB "
+      f"(10 % into the run) to {last:.1f} MiB; less the trace the master has recorded by then it stays between "
+      f"{min(net):.1f} and {max(net):.1f} MiB. `touchdown-cosim` keeps its whole trace in memory (8 columns, "
       f"{mem['trace_bytes_per_step']} B per step, {trace_mib:.0f} MiB for this run, doubled transiently when a "
       "`Vec` grows): that growth is the master's own record, not the FMUs. Without a record, the lean fmpy loop "
       f"runs the same two FMUs for {mem['lean_fmpy_stop_time']:g} s"
@@ -487,11 +514,19 @@ def main() -> int:
         w(f"- **{name}**: {ratio:.1f}× against ≥ {target:g}×.")
         if name.startswith("Rust master"):
             r = next(r for r in co["rates"] if name.endswith(f"{r['rate_hz'] / 1e3:g} kHz"))
-            w(f"  Profile: the Rust master spends {r['rust_us_per_step']:.2f} µs per step, which is the two models' "
-              "own work (see the plant's real-time factors); the fmpy master spends "
+            pa = plant_alone(r["rate_hz"])
+            w(f"  Profile: the Rust master spends {r['rust_us_per_step']:.2f} µs per step"
+              + (f", of which {pa:.2f} µs is the plant integrating {1e3 / r['rate_hz']:g} ms of contact dynamics "
+                 "(its real-time factor); the identifier's push costs well under 0.1 µs, and the remaining "
+                 f"{r['rust_us_per_step'] - pa:.2f} µs are the two FMU wrappers and the `fmi` crate's calls "
+                 "(not profiled further)"
+                 if pa else "") + "; the fmpy master spends "
               f"{r['fmpy_us_per_step']:.1f} µs, of which the lean loop's {r['fmpy_lean_us_per_step']:.1f} µs is the "
-              "minimum any fmpy master pays (Python loop and 4 FMI calls). At this rate the physics per step is "
-              "large enough that the fixed Python overhead is a smaller multiple of it.")
+              "minimum any fmpy master pays (Python loop and 4 FMI calls) and the rest is `record` reading 25 "
+              "outputs through 6 more FMI calls. The Python overhead per step is roughly fixed, while the Rust "
+              "master's cost per step is mostly physics, which grows with the step length: at 1 kHz each step "
+              "carries 1 ms of contact dynamics, so the ratio is smallest there. The Rust master is not the slow "
+              "part; the ratio is bounded by the plant's own work per step.")
         elif name.startswith("Plant"):
             w(f"  Profile: the Rust plant steps to every {plant['dt_out'] * 1e3:g} ms communication point "
               f"({pr['steps']} steps against {pr['steps_1ms']} at 1 ms, no dense output), SciPy interpolates; "

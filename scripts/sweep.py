@@ -29,6 +29,7 @@ import itertools
 import json
 import math
 import os
+import re
 import socket
 import sys
 import threading
@@ -192,7 +193,8 @@ def load_study(path: Path | str, output: Path | str | None = None) -> Study:
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise StudyError(path, getattr(e, "lineno", None), "", f"not valid TOML: {e}")
+        m = re.search(r"at line (\d+)", str(e))
+        raise StudyError(path, int(m.group(1)) if m else None, "", f"not valid TOML: {e}")
 
     def err(fld: tuple[str, ...], msg: str) -> StudyError:
         return StudyError(path, _locate(text, fld), ".".join(fld), msg)
@@ -236,7 +238,7 @@ def load_study(path: Path | str, output: Path | str | None = None) -> Study:
 
     stop = number(("study", "stop_time"), st.get("stop_time", entry.get("stop_time", 1.0)), positive=True)
     step = number(("study", "step"), st.get("step", 1e-4), positive=True)
-    warmup = number(("study", "warmup"), st.get("warmup", 0.2))
+    warmup = number(("study", "warmup"), st.get("warmup", min(0.2, stop / 2)))
     if step > stop:
         raise err(("study", "step"), f"step {step} is longer than stop_time {stop}")
     if not 0 <= warmup < stop:

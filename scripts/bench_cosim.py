@@ -112,6 +112,28 @@ def profile_fmpy(values: dict, clearance: float, stop: float, step: float) -> di
             "record_cumtime_s": cum(r"cosim\.py:record")}
 
 
+def perf_rust(binary: str, stop: float, step: float) -> dict | None:
+    """Share of the Rust master's samples per shared object (perf record), if perf works here."""
+    import shutil
+
+    if not shutil.which("perf"):
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "perf.data"
+        r = subprocess.run(["perf", "record", "-q", "-o", str(data), "-F", "2999", binary, "--scenario", SCENARIO,
+                            "--stop-time", repr(stop), "--step", repr(step)], capture_output=True, text=True)
+        if r.returncode != 0 or not data.exists():
+            return None
+        rep = subprocess.run(["perf", "report", "-i", str(data), "--stdio", "--no-children", "--sort", "dso"],
+                             capture_output=True, text=True).stdout
+    shares = {}
+    for line in rep.splitlines():
+        mm = re.match(r"\s*([0-9.]+)%\s+(\S+)", line)
+        if mm:
+            shares[mm.group(2)] = float(mm.group(1))
+    return {"stop_time": stop, "step": step, "dso_percent": shares}
+
+
 def main() -> int:
     binary, out_path = sys.argv[1], Path(sys.argv[2])
     quick = "--quick" in sys.argv
@@ -154,6 +176,7 @@ def main() -> int:
             results.append(row)
 
     prof = profile_fmpy(values, clearance, 0.2 if quick else 0.5, 1e-4)
+    rust_prof = perf_rust(binary, 2.0 if quick else 5.0, 1e-4)
 
     # Memory: the Rust master over a long run, RSS sampled from /proc.
     mem_stop = 10.0 if quick else 60.0
@@ -186,7 +209,7 @@ def main() -> int:
         "trace_bytes_per_step": 8 * 3 + 4 * 2 + 8 * 3,
         "lean_fmpy_stop_time": lean_stop, "lean_fmpy_wall_s": lean_wall, "lean_fmpy_samples": lean_samples,
     }
-    out_path.write_text(json.dumps({"scenario": SCENARIO, "rates": results, "profile": prof, "memory": memory,
+    out_path.write_text(json.dumps({"scenario": SCENARIO, "rates": results, "profile": prof, "rust_profile": rust_prof, "memory": memory,
                                     "fmpy_version": __import__("fmpy").__version__}, indent=1))
     return 0
 

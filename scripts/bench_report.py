@@ -360,9 +360,13 @@ def main() -> int:
     w("")
     w("| implementation | wall time | RHS evaluations | SciPy / Rust |")
     w("| --- | --- | --- | --- |")
-    w(f"| Rust plant, `advance_to` every {plant['dt_out'] * 1e3:g} ms (best of 5) | {pr['wall_s'] * 1e3:.2f} ms | "
-      f"{pr['steps']} steps × 6 | |")
-    w(f"| Rust plant, `advance_to` every 1 ms | {pr['wall_1ms_s'] * 1e3:.2f} ms | {pr['steps_1ms']} steps × 6 | |")
+    w(f"| Rust plant, `advance_to` every {plant['dt_out'] * 1e3:g} ms, integration only (best of 5) | "
+      f"{pr['wall_s'] * 1e3:.2f} ms | {pr['steps']} steps × 6 | |")
+    if "wall_with_outputs_s" in pr:
+        w(f"| Rust plant, the same reading every output at each point (as the FMU does) | "
+          f"{pr['wall_with_outputs_s'] * 1e3:.2f} ms | {pr['steps']} steps × 6 | |")
+    w(f"| Rust plant, `advance_to` every 1 ms, integration only | {pr['wall_1ms_s'] * 1e3:.2f} ms | "
+      f"{pr['steps_1ms']} steps × 6 | |")
     for meth, r in plant["scipy"].items():
         w(f"| SciPy `solve_ivp` {meth} | {r['wall_s'] * 1e3:.0f} ms | {r['nfev']} | {r['ratio']:.0f}× "
           f"({r['ratio_vs_rust_1ms_output']:.0f}× against the 1 ms Rust run) |")
@@ -373,6 +377,15 @@ def main() -> int:
       f"evaluation the Rust code is about "
       f"{(rk['wall_s'] / rk['nfev']) / (pr['wall_1ms_s'] / max(pr['steps_1ms'] * 6, 1)):.0f}× faster than the "
       "Python one (SciPy's per-step bookkeeping included).")
+    w("")
+    if "outputs_ns" in pr:
+        npts = round(plant["stop_time"] / plant["dt_out"])
+        w("")
+        w(f"The ratios compare integration with integration (the SciPy port evaluates no outputs). Reading the "
+          f"outputs costs {fmt_ns(pr['outputs_ns'])} per `Plant::outputs()` call (the contact evaluation and the "
+          f"orbit-truth statistics, which walk the 100 truth bins twice: `classify()` and `stats()`), "
+          f"{pr['outputs_ns'] * npts / 1e6:.1f} ms over the {npts} points here, against {pr['wall_s'] * 1e3:.1f} ms of "
+          "integration.")
     w("")
     ag = plant["agreement"]
     w(f"Agreement (RK45 against Rust): first impact at {ag['first_impact_s'] * 1e3:.1f} ms; over the first three "
@@ -471,6 +484,23 @@ def main() -> int:
       "each a direct call through a function pointer, so its time per step is close to the plant's own "
       "integration time (column *plant alone*).")
     w("")
+    rp = co.get("rust_profile")
+    if rp and rp.get("dso_percent"):
+        d = rp["dso_percent"]
+        w(f"Where the Rust master's time goes (`perf record`, {rp['stop_time']:g} s at {1 / rp['step'] / 1e3:g} kHz, "
+          "share of samples per shared object): " + ", ".join(f"`{k}` {v:.0f} %" for k, v in
+                                                           sorted(d.items(), key=lambda kv: -kv[1]) if v >= 0.5)
+          + ". The plant (`RotorTdb.so` and the `libm` calls of its right-hand side) dominates; the "
+          "kernel share is process start, unpacking the FMUs and the page faults of the growing trace.")
+        oid = d.get("OrbitIdentifier.so")
+        rr = next((r for r in co["rates"] if r["rate_hz"] == 1e4), None)
+        if oid and rr:
+            per = oid / 100 * rr["rust_us_per_step"] * 1e3
+            w(f"`OrbitIdentifier.so` at {oid:.0f} % is about {fmt_ns(per)} per communication step, against "
+              f"{fmt_ns(r_ns)} for `Detector::push` alone: the FMU layer around the detector (fmu-export's "
+              "state checks and dispatch, the sampling-grid loop `push_until`, `write_outputs`) costs more than "
+              "the detector itself (not profiled further).")
+        w("")
     w("| function (cProfile) | calls | own time | cumulative |")
     w("| --- | --- | --- | --- |")
     for r in p["top"][:10]:
@@ -528,9 +558,14 @@ def main() -> int:
               "carries 1 ms of contact dynamics, so the ratio is smallest there. The Rust master is not the slow "
               "part; the ratio is bounded by the plant's own work per step.")
         elif name.startswith("Plant"):
-            w(f"  Profile: the Rust plant steps to every {plant['dt_out'] * 1e3:g} ms communication point "
-              f"({pr['steps']} steps against {pr['steps_1ms']} at 1 ms, no dense output), SciPy interpolates; "
-              "see the per-evaluation ratio above.")
+            rk1 = rk["wall_s"] / pr["wall_1ms_s"]
+            w(f"  Profile: per right-hand-side evaluation the Rust code is "
+              f"{(rk['wall_s'] / rk['nfev']) / (pr['wall_1ms_s'] / max(pr['steps_1ms'] * 6, 1)):.0f}× faster, but it "
+              f"steps to every {plant['dt_out'] * 1e3:g} ms communication point ({pr['steps']} steps against "
+              f"{pr['steps_1ms']} at 1 ms: the plant has no dense output) while `solve_ivp` takes its own steps and "
+              f"interpolates the `t_eval` grid ({rk['nfev']} evaluations). Against the Rust plant stepping to 1 ms "
+              f"points the ratio is {rk1:.0f}×. Fix (rotor-dynamics): dense output (the Dormand–Prince pair has a "
+              "free 4th-order interpolant) so that communication points do not cut the steps.")
         else:
             w("  Profile: see the identifier section (per-push costs and the streaming profile).")
     w("")

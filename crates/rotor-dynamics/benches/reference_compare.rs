@@ -5,9 +5,11 @@
 //! ```
 //!
 //! Writes to `OUT.json`:
-//! * `compare`: `SCENARIO` over `[0, T_COMPARE]` s sampled every `DT_OUT` s (the grid the
-//!   SciPy port is evaluated on): best wall time of `REPS` runs, integrator steps, and the
-//!   trajectory (t, x, y, vx, vy, spin, race speed, penetration, contact force);
+//! * `compare`: `SCENARIO` over `[0, T_COMPARE]` s, `advance_to` every `DT_OUT` s (the grid
+//!   the SciPy port is evaluated on): best wall time of `REPS` runs integrating only (as the
+//!   SciPy port) and reading every output at each point (as the FMU), the same at 1 ms, the
+//!   cost of one `outputs()` call, integrator steps, and the trajectory (t, x, y, vx, vy,
+//!   spin, race speed, penetration, contact force);
 //! * `rtf`: every reference scenario over its stop time at 1 ms and 0.1 ms communication
 //!   steps: wall time, real-time factor, steps;
 //! * `stiffness`: `SCENARIO` over 0.2 s at 1 ms steps for each contact stiffness in the
@@ -19,9 +21,16 @@ use std::time::Instant;
 use rotor_dynamics::{Plant, PlantParams, scenarios};
 use serde_json::{Value, json};
 
-/// Best-of-`reps` wall time of a run to `stop` with communication step `dt`, and the
-/// integrator steps (accepted + rejected) of the run.
+/// Best-of-`reps` wall time of a run to `stop` with communication step `dt` (reading all
+/// outputs at every communication point, as the FMU does), and the integrator steps
+/// (accepted + rejected) of the run.
 fn timed(params: &PlantParams, stop: f64, dt: f64, reps: usize) -> (f64, u64) {
+    timed_with(params, stop, dt, reps, true)
+}
+
+/// As [`timed`]; `outputs = false` only integrates (`advance_to`), like the SciPy port,
+/// which evaluates no outputs.
+fn timed_with(params: &PlantParams, stop: f64, dt: f64, reps: usize, outputs: bool) -> (f64, u64) {
     let mut best = f64::INFINITY;
     let mut steps = 0;
     let n = (stop / dt).round() as usize;
@@ -30,8 +39,11 @@ fn timed(params: &PlantParams, stop: f64, dt: f64, reps: usize) -> (f64, u64) {
         let t0 = Instant::now();
         for i in 1..=n {
             plant.advance_to(i as f64 * dt).unwrap();
-            std::hint::black_box(plant.outputs());
+            if outputs {
+                std::hint::black_box(plant.outputs());
+            }
         }
+        std::hint::black_box(plant.time());
         best = best.min(t0.elapsed().as_secs_f64());
         let s = plant.step_stats();
         steps = s.accepted + s.rejected;
@@ -87,11 +99,24 @@ fn main() {
     let times = list(args.get(5));
     let reps: usize = args.get(6).map_or(5, |r| r.parse().expect("REPS"));
 
-    let (wall, steps) = timed(&sc.params, t_cmp, dt_out, reps);
-    let (wall_1ms, steps_1ms) = timed(&sc.params, t_cmp, 1e-3, reps);
+    let (wall, steps) = timed_with(&sc.params, t_cmp, dt_out, reps, false);
+    let (wall_out, _) = timed_with(&sc.params, t_cmp, dt_out, reps, true);
+    let (wall_1ms, steps_1ms) = timed_with(&sc.params, t_cmp, 1e-3, reps, false);
+    // Cost of one `outputs()` call (contact evaluation and the truth-window statistics).
+    let outputs_ns = {
+        let mut plant = Plant::new(sc.params.clone()).unwrap();
+        plant.advance_to(t_cmp.min(0.5)).unwrap();
+        let n = 200_000;
+        let t0 = Instant::now();
+        for _ in 0..n {
+            std::hint::black_box(std::hint::black_box(&plant).outputs());
+        }
+        t0.elapsed().as_secs_f64() * 1e9 / n as f64
+    };
     let compare = json!({
         "scenario": name, "stop_time": t_cmp, "dt_out": dt_out,
         "wall_s": wall, "steps": steps, "wall_1ms_s": wall_1ms, "steps_1ms": steps_1ms,
+        "wall_with_outputs_s": wall_out, "outputs_ns": outputs_ns,
         "columns": ["t", "x", "y", "vx", "vy", "speed", "race_speed", "penetration", "contact_force"],
         "trajectory": trajectory(&sc.params, t_cmp, dt_out),
     });

@@ -53,8 +53,11 @@ def rust_master(binary: str, stop: float, step: float, reps: int = 3) -> float:
     return best
 
 
-def lean_fmpy(values: dict, clearance: float, stop: float, step: float, rss_every: int = 0):
-    """The smallest fmpy master: per step get x, y; set them; two doStep calls."""
+def lean_fmpy(values: dict, clearance: float, stop: float, step: float, rss_every: int = 0, mirror: bool = False):
+    """The smallest fmpy master: per step get x, y; set them; two doStep calls. `mirror`
+    adds what the Rust master records per step (plant x, y and orbit_truth; identifier
+    orbit_class and three Reals; 4 more FMI calls), so the loop is the Rust master's, call
+    for call, in Python."""
     plant = cosim.Unit(cosim.FMU_DIR / "RotorTdb.fmu", "plant")
     ident = cosim.Unit(cosim.FMU_DIR / "OrbitIdentifier.fmu", "identifier")
     samples = []
@@ -70,12 +73,18 @@ def lean_fmpy(values: dict, clearance: float, stop: float, step: float, rss_ever
         xin = [ident.vars["x"].valueReference, ident.vars["y"].valueReference]
         n = int(round(stop / step))
         p, i = plant.fmu, ident.fmu
+        truth = [plant.vars["orbit_truth"].valueReference]
+        cls = [ident.vars["orbit_class"].valueReference]
+        reals = [ident.vars[v].valueReference for v in ("mean_radius_ratio", "dominant_frequency", "whirl_frequency")]
+        trace = []
         t0 = time.perf_counter()
         for k in range(n):
             t = k * step
             i.setReal(xin, p.getReal(xy))
             p.doStep(currentCommunicationPoint=t, communicationStepSize=step)
             i.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            if mirror:
+                trace.append((p.getReal(xy), p.getInteger(truth), i.getInteger(cls), i.getReal(reals)))
             if rss_every and k % rss_every == 0:
                 samples.append(((k + 1) * step, time.perf_counter() - t0, *rss_kib()))
         wall = time.perf_counter() - t0
@@ -149,6 +158,7 @@ def main() -> int:
             reps = 2 if quick else 3
             row["fmpy_s"] = min(cosim.run(values, clearance, stop, step).wall_time for _ in range(reps))
             row["fmpy_lean_s"] = min(lean_fmpy(values, clearance, stop, step)[0] for _ in range(reps))
+            row["fmpy_mirror_s"] = min(lean_fmpy(values, clearance, stop, step, mirror=True)[0] for _ in range(reps))
             # The Rust master runs 10 times as long (for timing resolution), scaled back to n steps.
             long_, short = rust_master(binary, 10 * stop, step), rust_master(binary, 10 * step, step)
             row["rust_total_s"] = long_
@@ -165,10 +175,11 @@ def main() -> int:
                 ssp_short = min(ssp_short, time.perf_counter() - t0)
             row["ssp_total_s"] = ssp_long
             row["ssp_s"] = max(ssp_long - ssp_short, 1e-9) * n / (n - 10)
-            for k in ("fmpy", "fmpy_lean", "rust", "ssp"):
+            for k in ("fmpy", "fmpy_lean", "fmpy_mirror", "rust", "ssp"):
                 row[f"{k}_us_per_step"] = 1e6 * row[f"{k}_s"] / n
             row["ratio_fmpy_over_rust"] = row["fmpy_s"] / row["rust_s"]
             row["ratio_lean_over_rust"] = row["fmpy_lean_s"] / row["rust_s"]
+            row["ratio_mirror_over_rust"] = row["fmpy_mirror_s"] / row["rust_s"]
             row["ratio_ssp_over_rust"] = row["ssp_s"] / row["rust_s"]
             print(f"cosim {rate:>8.0f} Hz: fmpy {row['fmpy_us_per_step']:.1f} us/step, lean fmpy "
                   f"{row['fmpy_lean_us_per_step']:.1f}, Rust {row['rust_us_per_step']:.2f}, ssp "

@@ -93,10 +93,10 @@ def main() -> int:
         sweep = []
         for k in [2e9, 2e10, 2e11]:
             p = dict(params, contact_stiffness=k)
-            te = np.round(np.arange(0, 0.05 + 1e-12, DT_OUT), 10)
+            te = np.round(np.arange(0, 0.2 + 1e-12, 1e-3), 10)
             t0 = time.perf_counter()
-            r = rs.simulate(p, 0.05, te, best)
-            sweep.append({"contact_stiffness": k, "stop_time": 0.05, "wall_s": time.perf_counter() - t0,
+            r = rs.simulate(p, 0.2, te, best)
+            sweep.append({"contact_stiffness": k, "stop_time": 0.2, "wall_s": time.perf_counter() - t0,
                           "nfev": r["nfev"]})
         out["scipy_stiffness"] = sweep
     # A second, harder scenario: backward dry whip (chaotic; the trajectories part early).

@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 TARGETS = {"id_vec": 10.0, "id_stream": 30.0, "plant_rk45": 100.0, "plant_best": 20.0, "cosim": 20.0}
@@ -161,14 +162,15 @@ def main() -> int:
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
     st = plant["stiffness"]
-    a1.loglog([s["contact_stiffness"] for s in st], [s["wall_s"] * 1e3 for s in st], "o-", label="Rust wall [ms]")
-    a1.loglog([s["contact_stiffness"] for s in st], [s["steps"] / 1e3 for s in st], "s--", label="Rust steps [10³]")
+    a1.loglog([s["contact_stiffness"] for s in st], [s["wall_s"] * 1e3 / s["stop_time"] for s in st], "o-",
+              label="Rust plant (0.2 s, 1 ms steps, integration only)")
     if "scipy_stiffness" in plant:
         ss = plant["scipy_stiffness"]
-        a1.loglog([s["contact_stiffness"] for s in ss], [s["wall_s"] * 1e3 / 10 for s in ss], "^-",
-                  label=f"SciPy {best} wall / 10 [ms] (0.05 s)")
+        a1.loglog([s["contact_stiffness"] for s in ss], [s["wall_s"] * 1e3 / s["stop_time"] for s in ss], "^-",
+                  label=f"SciPy {best} (0.2 s, 1 ms grid)")
     a1.set_xlabel("contact stiffness K [N/m^1.5]")
-    a1.set_title(f"{plant['scenario']}, 0.2 s")
+    a1.set_ylabel("wall time per simulated second [ms]")
+    a1.set_title(f"{plant['scenario']}: cost against stiffness")
     a1.legend(fontsize=7)
     for name in dict.fromkeys(s["scenario"] for s in plant["sim_time"]):
         pts = [s for s in plant["sim_time"] if s["scenario"] == name]
@@ -177,7 +179,7 @@ def main() -> int:
     a2.loglog(tt, tt * 30, "k:", label="∝ simulated time")
     a2.set_xlabel("simulated time [s]")
     a2.set_ylabel("wall time [ms]")
-    a2.set_title("Rust plant, 1 ms communication step")
+    a2.set_title("Rust plant, 1 ms steps, integration only")
     a2.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(figs / "plant_scaling.png", dpi=110)
@@ -185,9 +187,13 @@ def main() -> int:
 
     fig, ax = plt.subplots(figsize=(7, 3.6))
     rates = [r["rate_hz"] for r in co["rates"]]
-    for key, label in [("fmpy", "fmpy master (scripts/cosim.py)"), ("fmpy_lean", "lean fmpy loop (x, y, doStep)"),
+    for key, label in [("fmpy", "fmpy master (scripts/cosim.py)"), ("fmpy_mirror", "fmpy, the Rust master's loop"),
+                       ("fmpy_lean", "lean fmpy loop (x, y, doStep)"),
                        ("ssp", "fmpy.ssp"), ("rust", "Rust-native master (touchdown-cosim)")]:
-        ax.loglog(rates, [r[f"{key}_us_per_step"] for r in co["rates"]], "o-", label=label)
+        if all(f"{key}_us_per_step" in r for r in co["rates"]):
+            ax.loglog(rates, [r[f"{key}_us_per_step"] for r in co["rates"]], "o-", label=label)
+    ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("communication rate [Hz]")
     ax.set_ylabel("wall time per communication step [µs]")
     ax.set_title(f"RotorTdb → OrbitIdentifier, {co['scenario']}")
@@ -420,11 +426,11 @@ def main() -> int:
         w(f"| `{r['scenario']}` | {r['stop_time']:g} s | {r['rtf_1ms']:.0f} | {r['steps_1ms']} | {r['rtf_01ms']:.0f} | "
           f"{r['steps_01ms']} |")
     w("")
-    w("Cost against contact stiffness (0.2 s of the scenario, 1 ms steps): stiffer contact, shorter impacts, "
+    w("Cost against contact stiffness (0.2 s of the scenario, 1 ms steps, integration only): stiffer contact, shorter impacts, "
       "more steps; the growth is mild because the support (1e8 N/m) in series bounds the loaded contact "
       "frequency and only the impacts are resolved more finely.")
     w("")
-    w("| K [N/m^1.5] | Rust wall | steps |" + (f" SciPy {best}, 0.05 s |" if "scipy_stiffness" in plant else ""))
+    w("| K [N/m^1.5] | Rust wall | steps |" + (f" SciPy {best} |" if "scipy_stiffness" in plant else ""))
     w("| --- | --- | --- |" + (" --- |" if "scipy_stiffness" in plant else ""))
     sk = {s["contact_stiffness"]: s for s in plant.get("scipy_stiffness", [])}
     for s in plant["stiffness"]:
@@ -434,7 +440,7 @@ def main() -> int:
             extra = f" {q['wall_s'] * 1e3:.0f} ms |" if q else " |"
         w(f"| {s['contact_stiffness']:.0e} | {s['wall_s'] * 1e3:.2f} ms | {s['steps']} |{extra}")
     w("")
-    w("Cost against simulated time (1 ms steps): linear once the drop transient is over.")
+    w("Cost against simulated time (1 ms steps, integration only): linear once the drop transient is over.")
     w("")
     w("| scenario | simulated | wall | steps |")
     w("| --- | --- | --- | --- |")
@@ -451,14 +457,20 @@ def main() -> int:
       "Per communication step, after removing each master's fixed cost (process start, unpacking, "
       "instantiation: a 10-step run is subtracted; the Rust master runs 10× longer for timing resolution):")
     w("")
-    w("| rate | steps | fmpy master | lean fmpy loop | fmpy.ssp | Rust master | plant alone | fmpy / Rust | fmpy.ssp / Rust |")
-    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    w("| rate | steps | fmpy master | fmpy, Rust master's loop | lean fmpy loop | fmpy.ssp | Rust master | plant alone | fmpy / Rust | same loop / Rust | fmpy.ssp / Rust |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in co["rates"]:
         pa = plant_alone(r["rate_hz"])
-        w(f"| {r['rate_hz'] / 1e3:g} kHz | {r['steps']} | {r['fmpy_us_per_step']:.1f} µs | {r['fmpy_lean_us_per_step']:.1f} µs | "
-          f"{r['ssp_us_per_step']:.1f} µs | {r['rust_us_per_step']:.2f} µs | {f'{pa:.2f} µs' if pa else '–'} | "
-          f"{r['ratio_fmpy_over_rust']:.0f}× | {r['ratio_ssp_over_rust']:.0f}× |")
+        mir = f"{r['fmpy_mirror_us_per_step']:.1f} µs" if "fmpy_mirror_us_per_step" in r else "–"
+        mr = f"{r['ratio_mirror_over_rust']:.0f}×" if "ratio_mirror_over_rust" in r else "–"
+        w(f"| {r['rate_hz'] / 1e3:g} kHz | {r['steps']} | {r['fmpy_us_per_step']:.1f} µs | {mir} | "
+          f"{r['fmpy_lean_us_per_step']:.1f} µs | {r['ssp_us_per_step']:.1f} µs | {r['rust_us_per_step']:.2f} µs | "
+          f"{f'{pa:.2f} µs' if pa else '–'} | {r['ratio_fmpy_over_rust']:.0f}× | {mr} | {r['ratio_ssp_over_rust']:.0f}× |")
     w("")
+    w("*fmpy master*: `scripts/cosim.py` as shipped (records 25 outputs per step through 6 FMI calls). "
+      "*fmpy, Rust master's loop*: the Rust master's loop call for call in Python (8 FMI calls, 7 values "
+      "recorded). *lean fmpy loop*: exchange x, y and step both units, nothing recorded (4 FMI calls): the "
+      "floor of any fmpy master.")
     w("*plant alone*: the Rust plant's own integration per communication step of the same scenario, from its "
       "real-time factor at that step (Plant section), without FMI, identifier or master.")
     w("")
@@ -553,10 +565,18 @@ def main() -> int:
                  if pa else "") + "; the fmpy master spends "
               f"{r['fmpy_us_per_step']:.1f} µs, of which the lean loop's {r['fmpy_lean_us_per_step']:.1f} µs is the "
               "minimum any fmpy master pays (Python loop and 4 FMI calls) and the rest is `record` reading 25 "
-              "outputs through 6 more FMI calls. The Python overhead per step is roughly fixed, while the Rust "
+              "outputs through 6 more FMI calls"
+              + (f"; the Rust master's own loop written with fmpy costs {r['fmpy_mirror_us_per_step']:.1f} µs "
+                 f"({r['ratio_mirror_over_rust']:.0f}×)" if "fmpy_mirror_us_per_step" in r else "")
+              + ". The Python overhead per step is roughly fixed, while the Rust "
               "master's cost per step is mostly physics, which grows with the step length: at 1 kHz each step "
-              "carries 1 ms of contact dynamics, so the ratio is smallest there. The Rust master is not the slow "
-              "part; the ratio is bounded by the plant's own work per step.")
+              "carries 1 ms of contact dynamics. At 10 and 100 kHz the physics per step is small and the Rust "
+              "master's time is mostly the FMUs' per-step overhead: `Plant::outputs()` "
+              + (f"({fmt_ns(pr['outputs_ns'])} per call; RotorTdb's `do_step` in `rotor-tdb/src/lib.rs` calls it "
+                 "twice per step, once before the step only for its event log, even when logging is off) "
+                 if "outputs_ns" in pr else "")
+              + "and the OrbitIdentifier FMU layer (see the perf profile above). Those are the places to make "
+              "the Rust side faster; the fmpy side cannot drop below the lean loop.")
         elif name.startswith("Plant"):
             rk1 = rk["wall_s"] / pr["wall_1ms_s"]
             w(f"  Profile: per right-hand-side evaluation the Rust code is "

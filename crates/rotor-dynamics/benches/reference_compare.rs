@@ -11,10 +11,11 @@
 //!   cost of one `outputs()` call, integrator steps, and the trajectory (t, x, y, vx, vy,
 //!   spin, race speed, penetration, contact force);
 //! * `rtf`: every reference scenario over its stop time at 1 ms and 0.1 ms communication
-//!   steps: wall time, real-time factor, steps;
-//! * `stiffness`: `SCENARIO` over 0.2 s at 1 ms steps for each contact stiffness in the
-//!   comma-separated `STIFFNESSES`;
-//! * `sim_time`: `SCENARIO` and `full_rub_seized_race` for each simulated time in `TIMES`.
+//!   steps, reading the outputs at each point: wall time, real-time factor, steps;
+//! * `stiffness`: `SCENARIO` over 0.2 s at 1 ms steps (integration only) for each contact
+//!   stiffness in the comma-separated `STIFFNESSES`;
+//! * `sim_time`: `SCENARIO` and `full_rub_seized_race` for each simulated time in `TIMES`
+//!   (1 ms steps, integration only).
 
 use std::time::Instant;
 
@@ -138,7 +139,7 @@ fn main() {
             contact_stiffness: k,
             ..sc.params.clone()
         };
-        let (w, n) = timed(&p, 0.2, 1e-3, reps.min(3));
+        let (w, n) = timed_with(&p, 0.2, 1e-3, reps.min(3), false);
         stiff.push(json!({"contact_stiffness": k, "stop_time": 0.2, "wall_s": w, "steps": n}));
     }
 
@@ -146,7 +147,7 @@ fn main() {
     for other in [name.as_str(), "full_rub_seized_race"] {
         let s = scenarios::by_name(other).unwrap();
         for &t in &times {
-            let (w, n) = timed(&s.params, t, 1e-3, reps.min(3));
+            let (w, n) = timed_with(&s.params, t, 1e-3, reps.min(3), false);
             sim.push(json!({"scenario": other, "stop_time": t, "wall_s": w, "steps": n}));
         }
     }

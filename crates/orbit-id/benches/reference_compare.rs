@@ -106,9 +106,7 @@ fn main() {
         .filter(|a| !a.starts_with("--"))
         .collect();
     if args.len() < 4 {
-        eprintln!(
-            "usage: reference_compare SIGNAL.f64 CLEARANCE SAMPLE_RATE OUT.json [WINDOWS]"
-        );
+        eprintln!("usage: reference_compare SIGNAL.f64 CLEARANCE SAMPLE_RATE OUT.json [WINDOWS]");
         std::process::exit(2);
     }
     let (x, y) = read_signal(&args[0]);
@@ -135,7 +133,8 @@ fn main() {
         let s = settings.clone().with_window_len(l);
         // At least 20 windows (and 50 000 samples) of signal, repeated if need be.
         let want = (20 * l).max(50_000);
-        let (xs, ys): (Vec<f64>, Vec<f64>) = (0..want).map(|i| (x[i % x.len()], y[i % y.len()])).unzip();
+        let (xs, ys): (Vec<f64>, Vec<f64>) =
+            (0..want).map(|i| (x[i % x.len()], y[i % y.len()])).unzip();
         let ns = throughput(&s, &xs, &ys, 3);
         let (_, h, f, _) = latency(&s, &xs, &ys);
         let mean = |v: &Value| v.get("mean_ns").and_then(Value::as_f64).unwrap_or(f64::NAN);

@@ -77,8 +77,13 @@ fn trajectory(params: &PlantParams, stop: f64, dt: f64) -> Vec<Value> {
 }
 
 fn list(arg: Option<&String>) -> Vec<f64> {
-    arg.map(|s| s.split(',').filter(|v| !v.is_empty()).map(|v| v.parse().expect("number")).collect())
-        .unwrap_or_default()
+    arg.map(|s| {
+        s.split(',')
+            .filter(|v| !v.is_empty())
+            .map(|v| v.parse().expect("number"))
+            .collect()
+    })
+    .unwrap_or_default()
 }
 
 fn main() {

@@ -439,13 +439,18 @@ def tasks(study: Study) -> list[dict]:
 class LoggedUnit(cosim.Unit):
     """cosim.Unit whose FMU log messages (warnings and errors) are kept for the results table."""
 
-    def __init__(self, path: Path, name: str, log: list):
+    def __init__(self, path: Path, name: str, log: list, unzipdir: Path | None = None):
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2CallbackFunctions,
                                fmi2CallbackLoggerTYPE)
 
         self.md = read_model_description(str(path))
-        self.dir = extract(str(path))
+        if unzipdir is not None:  # inside the worker's directory, which goes with the worker
+            import tempfile
+
+            unzipdir.mkdir(parents=True, exist_ok=True)
+            unzipdir = Path(tempfile.mkdtemp(prefix=f"{path.stem}-", dir=unzipdir))
+        self.dir = extract(str(path), unzipdir=unzipdir)
         self.vars = {v.name: v for v in self.md.modelVariables}
         self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
                              modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
@@ -482,10 +487,10 @@ class LoggedUnit(cosim.Unit):
 class FmuPair:
     """A RotorTdb and an OrbitIdentifier instance, reused point after point."""
 
-    def __init__(self, plant_fmu: Path, ident_fmu: Path, tag: str):
+    def __init__(self, plant_fmu: Path, ident_fmu: Path, tag: str, unzipdir: Path | None = None):
         self.log: list[str] = []
-        self.plant = LoggedUnit(plant_fmu, f"plant-{tag}", self.log)
-        self.ident = LoggedUnit(ident_fmu, f"identifier-{tag}", self.log)
+        self.plant = LoggedUnit(plant_fmu, f"plant-{tag}", self.log, unzipdir)
+        self.ident = LoggedUnit(ident_fmu, f"identifier-{tag}", self.log, unzipdir)
         self.used = False
         self.points = 0
         self.p_refs = self.plant.refs(["orbit_truth", "contact_force", "tdb_temperature",
@@ -588,6 +593,7 @@ class FmuPlugin(WorkerPlugin):
     def setup(self, worker):
         base = Path(getattr(worker, "local_directory", None) or os.getcwd()) / f"touchdown-fmus-{self.key}"
         base.mkdir(parents=True, exist_ok=True)
+        self.base = base
         self.paths = {}
         for name, data in self.fmus.items():
             p = base / name
@@ -606,7 +612,8 @@ class FmuPlugin(WorkerPlugin):
         pair = getattr(self._local, "pair", None)
         if pair is None:
             tag = f"{self.worker_name}-{threading.get_ident()}"
-            pair = FmuPair(self.paths["RotorTdb.fmu"], self.paths["OrbitIdentifier.fmu"], tag)
+            pair = FmuPair(self.paths["RotorTdb.fmu"], self.paths["OrbitIdentifier.fmu"], tag,
+                           self.base / "instances")
             self._local.pair = pair
             with self._lock:
                 self._pairs.append(pair)

@@ -165,16 +165,20 @@ def main() -> int:
             row["rust_s"] = max(long_ - short, 1e-9) * n / (10 * n - 10)
             ssp = Path(tmp) / f"{SCENARIO}_{int(rate)}.ssp"
             build_ssp.build(SCENARIO, ssp, step)
+            # At least 5000 steps, so that the per-step time stands out of the fixed cost.
+            ssp_stop = max(stop, 5000 * step)
+            n_ssp = int(round(ssp_stop / step))
             ssp_long = ssp_short = float("inf")
             for _ in range(reps):
                 t0 = time.perf_counter()
-                build_ssp.simulate(ssp, stop, step)
+                build_ssp.simulate(ssp, ssp_stop, step)
                 ssp_long = min(ssp_long, time.perf_counter() - t0)
                 t0 = time.perf_counter()
                 build_ssp.simulate(ssp, 10 * step, step)
                 ssp_short = min(ssp_short, time.perf_counter() - t0)
             row["ssp_total_s"] = ssp_long
-            row["ssp_s"] = max(ssp_long - ssp_short, 1e-9) * n / (n - 10)
+            row["ssp_stop_time"] = ssp_stop
+            row["ssp_s"] = max(ssp_long - ssp_short, 1e-9) * n / (n_ssp - 10)
             for k in ("fmpy", "fmpy_lean", "fmpy_mirror", "rust", "ssp"):
                 row[f"{k}_us_per_step"] = 1e6 * row[f"{k}_s"] / n
             row["ratio_fmpy_over_rust"] = row["fmpy_s"] / row["rust_s"]

@@ -63,23 +63,8 @@ def met(ratio: float, target: float) -> str:
     return f"**met** (≥ {target:g}×)" if ratio >= target else f"**missed** (target ≥ {target:g}×)"
 
 
-def main() -> int:
-    res, docs = Path(sys.argv[1]), Path(sys.argv[2])
-    quick = "--quick" in sys.argv
-    figs = docs / "benchmarks"
-    figs.mkdir(parents=True, exist_ok=True)
-    ident = json.loads((res / "identifier.json").read_text())
-    plant = json.loads((res / "plant.json").read_text())
-    co = json.loads((res / "cosim.json").read_text())
-    m = machine()
-    load0 = (res / "load_start.txt").read_text().split()[:3]
-    load1 = (res / "load_end.txt").read_text().split()[:3]
-    runtime = int((res / "runtime_s.txt").read_text())
-    today = dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    import fmpy
-    import scipy
-
-    # ---- figures of merit -----------------------------------------------------------------
+def summary_rows(ident: dict, plant: dict, co: dict) -> list:
+    """(comparison, Rust figure, reference figure, ratio, target) for the summary table."""
     r_ns = ident["rust"]["per_sample_ns"]
     v_ns = ident["numpy"]["vectorised_per_sample_ns"]
     s_ns = ident["numpy"]["streaming_per_sample_ns"]
@@ -98,6 +83,49 @@ def main() -> int:
     for r in co["rates"]:
         rows.append((f"Rust master vs fmpy master, {r['rate_hz'] / 1e3:g} kHz", f"{r['rust_us_per_step']:.2f} µs/step",
                      f"{r['fmpy_us_per_step']:.1f} µs/step", r["ratio_fmpy_over_rust"], TARGETS["cosim"]))
+    return rows
+
+
+def main() -> int:
+    res, docs = Path(sys.argv[1]), Path(sys.argv[2])
+    quick = "--quick" in sys.argv
+    figs = docs / "benchmarks"
+    figs.mkdir(parents=True, exist_ok=True)
+    ident = json.loads((res / "identifier.json").read_text())
+    plant = json.loads((res / "plant.json").read_text())
+    co = json.loads((res / "cosim.json").read_text())
+    m = machine()
+    load0 = (res / "load_start.txt").read_text().split()[:3]
+    load1 = (res / "load_end.txt").read_text().split()[:3]
+    runtime = int((res / "runtime_s.txt").read_text())
+    # The time of the measurements (the start of the scripts/bench run), not of this report.
+    today = dt.datetime.fromtimestamp((res / "load_start.txt").stat().st_mtime, dt.timezone.utc).strftime(
+        "%Y-%m-%d %H:%M UTC")
+    import fmpy
+    import scipy
+
+    # The previous run's figures (if any), to show how much the ratios move between runs.
+    prev = None
+    prev_file = figs / "results.json"
+    if prev_file.exists():
+        try:
+            old = json.loads(prev_file.read_text())
+            if old.get("date") == today:  # the same measurements, reported again
+                raise ValueError
+            prev = {"date": old["date"], "quick": old.get("quick"),
+                    "rows": summary_rows(old["identifier"], old["plant"], old["cosim"])}
+        except (KeyError, ValueError, TypeError, StopIteration):
+            prev = None
+
+    # ---- figures of merit -----------------------------------------------------------------
+    r_ns = ident["rust"]["per_sample_ns"]
+    v_ns = ident["numpy"]["vectorised_per_sample_ns"]
+    s_ns = ident["numpy"]["streaming_per_sample_ns"]
+    pr = plant["rust"]
+    rk = plant["scipy"]["RK45"]
+    best = plant["scipy_best"]
+    bs = plant["scipy"][best]
+    rows = summary_rows(ident, plant, co)
     misses = [r for r in rows if r[3] < r[4]]
 
     # ---- plots -----------------------------------------------------------------------------
@@ -260,10 +288,21 @@ def main() -> int:
     w("")
     w("## Summary")
     w("")
-    w("| comparison | Rust | reference | ratio | target |")
-    w("| --- | --- | --- | --- | --- |")
-    for name, a, b, ratio, target in rows:
-        w(f"| {name} | {a} | {b} | {ratio:.0f}× | {met(ratio, target)} |")
+    if prev:
+        w(f"| comparison | Rust | reference | ratio | target | previous run ({prev['date']}"
+          f"{', quick' if prev['quick'] else ''}) |")
+        w("| --- | --- | --- | --- | --- | --- |")
+        for i, (name, a, b, ratio, target) in enumerate(rows):
+            pv = f"{prev['rows'][i][3]:.0f}×" if i < len(prev["rows"]) else ""
+            w(f"| {name} | {a} | {b} | {ratio:.0f}× | {met(ratio, target)} | {pv} |")
+        w("")
+        w("The last column is the same figure from the previous run of `scripts/bench` on this machine: the "
+          "spread between runs shows how much the shared machine's load moves a ratio.")
+    else:
+        w("| comparison | Rust | reference | ratio | target |")
+        w("| --- | --- | --- | --- | --- |")
+        for name, a, b, ratio, target in rows:
+            w(f"| {name} | {a} | {b} | {ratio:.0f}× | {met(ratio, target)} |")
     w("")
     w("![speed-ups against their targets](benchmarks/ratios.png)")
     w("")
@@ -455,7 +494,8 @@ def main() -> int:
     w("")
     w(f"RotorTdb → OrbitIdentifier on `{co['scenario']}` (the identifier samples at the communication rate). "
       "Per communication step, after removing each master's fixed cost (process start, unpacking, "
-      "instantiation: a 10-step run is subtracted; the Rust master runs 10× longer for timing resolution):")
+      "instantiation: a 10-step run is subtracted; the Rust master runs 10× longer and fmpy.ssp at least 5000 "
+      "steps, for timing resolution; the fmpy loops are timed inside the loop):")
     w("")
     w("| rate | steps | fmpy master | fmpy, Rust master's loop | lean fmpy loop | fmpy.ssp | Rust master | plant alone | fmpy / Rust | same loop / Rust | fmpy.ssp / Rust |")
     w("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -474,9 +514,9 @@ def main() -> int:
     w("*plant alone*: the Rust plant's own integration per communication step of the same scenario, from its "
       "real-time factor at that step (Plant section), without FMI, identifier or master.")
     w("")
-    w("Totals (including the fixed costs): " + "; ".join(
-        f"{r['rate_hz'] / 1e3:g} kHz: fmpy {r['fmpy_s']:.2f} s, fmpy.ssp {r['ssp_total_s']:.2f} s for "
-        f"{r['stop_time']:g} s simulated, Rust {r['rust_total_s']:.3f} s for {10 * r['stop_time']:g} s simulated"
+    w("Totals (fmpy: the loop alone; fmpy.ssp and Rust: whole runs with their fixed costs): " + "; ".join(
+        f"{r['rate_hz'] / 1e3:g} kHz: fmpy {r['fmpy_s']:.2f} s for {r['stop_time']:g} s simulated, fmpy.ssp "
+        f"{r['ssp_total_s']:.2f} s for {r.get('ssp_stop_time', r['stop_time']):g} s, Rust {r['rust_total_s']:.3f} s for {10 * r['stop_time']:g} s simulated"
         for r in co["rates"]) + ".")
     w("")
     w("![time per communication step](benchmarks/cosim.png)")
@@ -493,8 +533,9 @@ def main() -> int:
       f"reading the 25 recorded outputs per step (`record`) takes {100 * p['record_cumtime_s'] / tot:.0f} %; "
       "the rest is the Python loop, fmpy's argument marshalling (ctypes arrays built per call) and its status "
       "checks. The Rust master makes 8 FFI calls per step (get x, y; set x, y; two doStep; four gets to record), "
-      "each a direct call through a function pointer, so its time per step is close to the plant's own "
-      "integration time (column *plant alone*).")
+      "each a direct call through a function pointer, so its time per step is the FMUs' own work: the "
+      "plant's integration (column *plant alone*), the plant's `outputs()` (twice per `doStep`, see the "
+      "Plant section) and the identifier's FMU layer (perf profile below).")
     w("")
     rp = co.get("rust_profile")
     if rp and rp.get("dso_percent"):

@@ -374,9 +374,11 @@ def main() -> int:
           f"{fmt_ns(q['p999_ns'])} | {fmt_ns(q['max_ns'])} | {100 * q['max_ns'] / budget:.1f} % |")
     w("")
     w(f"At 10 kHz the detector uses {100 * r_ns / budget:.3f} % of the cycle on average; its p99 push is "
-      f"{100 * a['p99_ns'] / budget:.1f} % of the cycle. The maximum is set by the machine, not the code: "
-      "a push that is preempted (shared cores, page faults) shows the length of the preemption; on an "
-      "isolated core the worst push is the analysis half, a few µs.")
+      f"{100 * a['p99_ns'] / budget:.1f} % of the cycle and the p99 of the analysis pushes "
+      f"{fmt_ns(max(lat['hop']['p99_ns'], lat['finish']['p99_ns']))}. A maximum in the milliseconds is a "
+      "preemption of the benchmark process on the shared cores (the timer measures it with the push), not work "
+      "of the detector, which does a bounded amount of work per push and never allocates; an isolated core "
+      "would be needed to measure the true worst case.")
     w("")
     w("Cost against window length (hop = L/6, the FFT size the next power of two): per sample the cost is "
       "flat apart from the FFT's N log N per hop, which the hop L/6 spreads over L/6 samples, so the cost "

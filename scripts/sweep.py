@@ -38,10 +38,26 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-from distributed.diagnostics.plugin import WorkerPlugin
-
 HERE = Path(__file__).resolve().parent
+
+
+def _use_venv(tool: str):
+    """Run as a command by a Python without the packages: re-run under the project's venv."""
+    try:
+        import distributed, fmpy, numpy, tqdm  # noqa: F401
+    except ImportError:
+        venv = HERE.parent / ".venv"
+        if (venv / "bin" / "python").exists() and Path(sys.prefix).resolve() != venv.resolve():
+            os.execv(str(venv / "bin" / "python"), [str(venv / "bin" / "python"), sys.argv[0], *sys.argv[1:]])
+        raise SystemExit(f"{tool}: needs the packages of scripts/requirements.txt: run scripts/setup")
+
+
+if __name__ == "__main__":
+    _use_venv("sweep")
+
+import numpy as np  # noqa: E402
+from distributed.diagnostics.plugin import WorkerPlugin  # noqa: E402
+
 if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
@@ -885,6 +901,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-points", type=int, help="run at most this many of the missing points")
     p.add_argument("--list", action="store_true", help="print the points (and whether done); run nothing")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--plots", action="store_true",
+                   help="draw the maps (scripts/sweep_plots.py) beside the table at the end")
     a = p.parse_args(argv)
     if a.workers is not None and a.workers < 1:
         p.error("--workers must be at least 1")
@@ -916,6 +934,10 @@ def main(argv: list[str] | None = None) -> int:
               f"on {s['workers']} worker(s): {rate:.2f} points/s; table {study.output}")
     else:
         print(f"  nothing to compute; table {study.output}")
+    if a.plots:
+        import sweep_plots
+
+        return sweep_plots.main([str(a.study), "--table", str(study.output)])
     return 0
 
 

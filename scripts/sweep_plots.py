@@ -23,16 +23,27 @@ import sys
 from collections import Counter
 from pathlib import Path
 
-import numpy as np
-
 HERE = Path(__file__).resolve().parent
 if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
+if __name__ == "__main__":
+    import importlib.util
+
+    if importlib.util.find_spec("numpy") is None or importlib.util.find_spec("matplotlib") is None:
+        import os
+
+        venv = HERE.parent / ".venv"
+        if (venv / "bin" / "python").exists() and Path(sys.prefix).resolve() != venv.resolve():
+            os.execv(str(venv / "bin" / "python"), [str(venv / "bin" / "python"), sys.argv[0], *sys.argv[1:]])
+        raise SystemExit("sweep_plots: needs the packages of scripts/requirements.txt: run scripts/setup")
+
+import numpy as np  # noqa: E402
+
 import sweep  # noqa: E402
 
 CLASS_LABELS = ["none", "bouncing", "pendulum", "full rub"]
-CLASS_COLORS = ["#d9d9d9", "#e6862e", "#3a7dc9", "#b8312f"]
+CLASS_COLORS = ["#9fd89f", "#e6862e", "#3a7dc9", "#b8312f"]
 LABELS = {
     "plant.friction_coefficient": "friction coefficient μ",
     "plant.unbalance": "unbalance e [m]",
@@ -109,6 +120,15 @@ class Cells:
         return out
 
 
+def _failed_cells(ax, cells: Cells, ok: np.ndarray, sx: str, sy: str):
+    """Greys the cells whose points all failed."""
+    failed = cells.reduce((~ok).astype(float), "mean")
+    shade = np.ma.masked_where(~(failed == 1.0), np.ones_like(failed))
+    if shade.count():
+        ax.pcolormesh(_edges(cells.xs, sx), _edges(cells.ys, sy), shade, cmap="Greys", vmin=0, vmax=4,
+                      shading="flat", edgecolors="white", linewidth=0.3)
+
+
 def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir: Path, name: str,
              scales: dict[str, str] | None = None, title: str | None = None) -> dict:
     import matplotlib
@@ -149,10 +169,11 @@ def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir:
         t_cell = cells.reduce(np.where(ok, truth, np.nan), "mode")
         ax.pcolormesh(_edges(cells.xs, sx), _edges(cells.ys, sy), t_cell, cmap=cmap, norm=norm,
                       shading="flat", edgecolors="white", linewidth=0.3)
+        _failed_cells(ax, cells, ok, sx, sy)
     else:
         ax.scatter(x[ok], y[ok], c=truth[ok], cmap=cmap, norm=norm, s=36, edgecolors="none")
     ax.scatter(x[disagree], y[disagree], marker="x", s=22, c="black", linewidths=1.0)
-    ax.scatter(x[~ok], y[~ok], marker="s", s=30, facecolors="none", edgecolors="#555555", hatch="///")
+    ax.scatter(x[~ok], y[~ok], marker="s", s=60, facecolors="none", edgecolors="#333333", hatch="///")
     frame(ax)
     present = sorted({int(t) for t in truth[ok]})
     handles = [Patch(color=CLASS_COLORS[k], label=f"truth: {CLASS_LABELS[k]}") for k in present]
@@ -160,7 +181,7 @@ def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir:
                           label=f"identifier's class differs ({disagree.sum()})"))
     if (~ok).any():
         handles.append(Line2D([], [], marker="s", ls="none", mfc="none", mec="#555555",
-                              label=f"failed point ({(~ok).sum()})"))
+                              label=f"failed point, grey cell ({(~ok).sum()})"))
     ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(f"{title}: orbit response (plant truth) and identifier disagreement", fontsize=10)
     fig.tight_layout()
@@ -174,9 +195,10 @@ def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir:
         a_cell = cells.reduce(np.where(ok, acc, np.nan), "mean")
         m = ax.pcolormesh(_edges(cells.xs, sx), _edges(cells.ys, sy), a_cell, cmap="viridis",
                           vmin=0, vmax=1, shading="flat", edgecolors="white", linewidth=0.3)
+        _failed_cells(ax, cells, ok, sx, sy)
     else:
         m = ax.scatter(x[ok], y[ok], c=acc[ok], cmap="viridis", vmin=0, vmax=1, s=36)
-    ax.scatter(x[~ok], y[~ok], marker="s", s=30, facecolors="none", edgecolors="#555555", hatch="///")
+    ax.scatter(x[~ok], y[~ok], marker="s", s=60, facecolors="none", edgecolors="#333333", hatch="///")
     fig.colorbar(m, ax=ax, label="accuracy after warm-up")
     frame(ax)
     ax.set_title(f"{title}: identifier accuracy (orbit_class = orbit_truth)", fontsize=10)

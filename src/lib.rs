@@ -35,6 +35,10 @@ pub mod model_description {
 }
 use model_description::Variables;
 
+/// Most grid samples one communication step may push (seconds of work, about 10^4 s of
+/// signal at the default 10 kHz); a longer step is refused with `fmi2Error`.
+pub const MAX_SAMPLES_PER_STEP: f64 = 1e8;
+
 /// How samples between communication points are formed (`input_interpolation`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Interpolation {
@@ -135,6 +139,22 @@ impl OrbitIdentifier {
         if k > 0.0 { k as u64 } else { 0 }
     }
 
+    /// Refuses a communication step that would push more than [`MAX_SAMPLES_PER_STEP`]
+    /// samples: without it, an enormous step (say 1e300 s) would loop for ever.
+    fn check_step_length(&self, time: f64, step: f64) -> Result<(), String> {
+        let due = ((time + step - self.start_time) * self.sample_rate).ceil()
+            - self.next_sample as f64;
+        if due <= MAX_SAMPLES_PER_STEP {
+            Ok(())
+        } else {
+            Err(format!(
+                "communicationStepSize = {step:e} s spans {due:e} samples at sample_rate = {} Hz, \
+                 more than the {MAX_SAMPLES_PER_STEP:e} samples one step may push; use shorter steps",
+                self.sample_rate
+            ))
+        }
+    }
+
     fn grid_time(&self, k: u64) -> f64 {
         self.start_time + k as f64 / self.sample_rate
     }
@@ -201,6 +221,7 @@ impl FmuModel for OrbitIdentifier {
         step: f64,
         log: &mut dyn EventLog,
     ) -> Result<StepOutcome, String> {
+        self.check_step_length(time, step)?;
         let (x, y) = (vars.x, vars.y);
         match self.interpolation {
             Interpolation::Hold => self.push_until(time + step, |_| (x, y), log),

@@ -1,0 +1,285 @@
+//! OrbitIdentifier: bad values for every input and parameter, absurd parameters, bad
+//! communication steps and steps past the stop time, through the exported C API. Each is
+//! refused at the right moment — at fmi2Set* when the XML's range or finiteness rules it out,
+//! at fmi2ExitInitializationMode when only the model can tell — with fmi2Error and a message
+//! naming the variable and the value, or handled as documented (non-finite or absurd input
+//! samples are counted in `rejected_samples`). Nothing panics, nothing hangs.
+
+use std::time::{Duration, Instant};
+
+use fmu_export::harness::Fmu;
+use fmu_export::{Causality, VarType, VariableInfo};
+use orbit_identifier::fmi2::API;
+use orbit_identifier::model_description::{GUID, MODEL_INFO, vr};
+
+const OK: i32 = 0;
+const ERROR: i32 = 3;
+
+fn instance() -> Fmu {
+    Fmu::instantiate(API, "bad", GUID).expect("instantiates")
+}
+
+fn settable() -> impl Iterator<Item = &'static VariableInfo> {
+    MODEL_INFO
+        .variables
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
+}
+
+/// The text the export layer shows a Real value with.
+fn shown(x: f64) -> String {
+    format!("{x:e}")
+}
+
+fn set(f: &Fmu, v: &VariableInfo, x: f64) -> i32 {
+    match v.var_type {
+        VarType::Real => f.set_real(&[v.value_reference], &[x]),
+        VarType::Integer => f.set_integer(&[v.value_reference], &[x as i32]),
+        VarType::Boolean => f.set_boolean(&[v.value_reference], &[x != 0.0]),
+        VarType::String => unreachable!("no String variables"),
+    }
+}
+
+fn assert_names(f: &Fmu, name: &str, value: &str) {
+    let m = f.last_message().unwrap_or_default();
+    assert!(
+        m.contains(&format!("`{name}`")) && m.contains(value),
+        "message should name `{name}` and {value}: {m}"
+    );
+}
+
+#[test]
+fn non_finite_reals_are_refused_at_set_in_every_settable_state() {
+    let mut checked = 0;
+    for v in settable().filter(|v| v.var_type == VarType::Real) {
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let f = instance();
+            assert_eq!(set(&f, v, x), ERROR, "{} = {x}", v.name);
+            assert_names(&f, v.name, &shown(x));
+            assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+            assert_eq!(f.enter_initialization_mode(), OK);
+            assert_eq!(set(&f, v, x), ERROR, "{} = {x} in InitializationMode", v.name);
+            assert_eq!(f.exit_initialization_mode(), OK, "{:?}", f.last_message());
+            if v.causality == Causality::Input {
+                assert_eq!(set(&f, v, x), ERROR, "{} = {x} in StepComplete", v.name);
+                assert_names(&f, v.name, &shown(x));
+            }
+            // Nothing was taken: the instance steps on.
+            assert_eq!(f.do_step(0.0, 1e-3), OK);
+            checked += 1;
+        }
+    }
+    let reals = settable().filter(|v| v.var_type == VarType::Real).count();
+    assert_eq!(checked, 3 * reals);
+}
+
+#[test]
+fn values_outside_the_xml_range_are_refused_at_set_with_name_and_value() {
+    let mut checked = 0;
+    for v in settable() {
+        let mut bad = Vec::new();
+        if let Some(min) = v.min {
+            bad.push(if min > 0.0 { min / 2.0 } else { min - 1.0 });
+            bad.push(-1e308);
+        }
+        if let Some(max) = v.max {
+            bad.push(if max > 0.0 { max * 2.0 } else { max + 1.0 });
+            bad.push(1e308);
+        }
+        for x in bad {
+            let f = instance();
+            let (status, text) = match v.var_type {
+                VarType::Integer => {
+                    let i = x.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32;
+                    if v.min.is_some_and(|m| f64::from(i) >= m)
+                        && v.max.is_some_and(|m| f64::from(i) <= m)
+                    {
+                        continue; // saturated into the range
+                    }
+                    (f.set_integer(&[v.value_reference], &[i]), i.to_string())
+                }
+                _ => (set(&f, v, x), shown(x)),
+            };
+            assert_eq!(status, ERROR, "{} = {text}", v.name);
+            assert_names(&f, v.name, &text);
+            assert!(
+                f.last_message().unwrap().contains("expected at"),
+                "{:?}",
+                f.last_message()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 40, "{checked}");
+}
+
+/// Every parameter at each end of its XML range: accepted, or refused at
+/// fmi2ExitInitializationMode with a message naming a parameter; when accepted, a second of
+/// steps runs in bounded time.
+#[test]
+fn every_parameter_at_its_range_limits_initialises_or_is_refused_by_name() {
+    for v in settable().filter(|v| v.causality == Causality::Parameter) {
+        for x in [v.min, v.max].into_iter().flatten() {
+            let f = instance();
+            assert_eq!(f.setup_experiment(None, 0.0, Some(1.0)), OK);
+            assert_eq!(f.enter_initialization_mode(), OK);
+            assert_eq!(set(&f, v, x), OK, "{} = {x} is inside the range", v.name);
+            match f.exit_initialization_mode() {
+                OK => {
+                    let start = Instant::now();
+                    for k in 0..10 {
+                        assert_eq!(
+                            f.do_step(k as f64 * 0.1, 0.1),
+                            OK,
+                            "{} = {x}: {:?}",
+                            v.name,
+                            f.last_message()
+                        );
+                    }
+                    assert!(
+                        start.elapsed() < Duration::from_secs(20),
+                        "{} = {x}: 1 s took {:?}",
+                        v.name,
+                        start.elapsed()
+                    );
+                }
+                ERROR => {
+                    // The message names a parameter (the one set, or a setting derived from
+                    // it) and its value.
+                    let m = f.last_message().unwrap();
+                    let named = settable().any(|p| m.contains(&format!("`{}`", p.name)));
+                    assert!(named && m.contains(" = "), "{} = {x}: {m}", v.name);
+                }
+                s => panic!("{} = {x}: status {s}", v.name),
+            }
+        }
+    }
+}
+
+#[test]
+fn absurd_parameter_combinations_are_refused_at_initialisation() {
+    // (assignments, the parameter the message must name, the value it must show)
+    let cases: &[(&[(u32, f64)], &[(u32, i32)], &str, &str)] = &[
+        (&[], &[(vr::WINDOW_LEN, 256), (vr::HOP, 1000)], "hop", "1000"),
+        (&[], &[(vr::WINDOW_LEN, 3)], "window_len", "3"),
+        (
+            &[(vr::NO_TOUCHDOWN_RATIO, 0.9), (vr::CONTACT_RATIO, 0.5)],
+            &[],
+            "contact_ratio",
+            "0.5",
+        ),
+        (
+            &[(vr::SAMPLE_RATE, 10.0), (vr::SPLIT_FREQUENCY, 1e6)],
+            &[],
+            "split_frequency",
+            "",
+        ),
+    ];
+    for (reals, ints, name, value) in cases {
+        let f = instance();
+        assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+        assert_eq!(f.enter_initialization_mode(), OK);
+        for (r, x) in *reals {
+            assert_eq!(f.set_real(&[*r], &[*x]), OK);
+        }
+        for (r, x) in *ints {
+            assert_eq!(f.set_integer(&[*r], &[*x]), OK);
+        }
+        let s = f.exit_initialization_mode();
+        let m = f.last_message().unwrap_or_default();
+        assert_eq!(s, ERROR, "{reals:?} {ints:?} accepted");
+        assert!(m.contains(name) && m.contains(value), "{name} {value}: {m}");
+        // Error: Reset leads out.
+        assert_eq!(f.reset(), OK);
+        assert_eq!(f.initialize(0.0, None, &[]), OK);
+    }
+}
+
+/// A derived window longer than the largest one (four pendulum periods of a 0.1 m bore at
+/// 10 MHz would be ~2e7 samples) is capped, not allocated in full.
+#[test]
+fn a_derived_window_beyond_the_largest_is_capped() {
+    let f = instance();
+    assert_eq!(
+        f.initialize(0.0, None, &[(vr::CLEARANCE, 0.1), (vr::SAMPLE_RATE, 10e6)]),
+        OK,
+        "{:?}",
+        f.last_message()
+    );
+    let start = Instant::now();
+    assert_eq!(f.do_step(0.0, 1e-3), OK);
+    assert!(start.elapsed() < Duration::from_secs(5));
+}
+
+#[test]
+fn absurd_inputs_are_counted_as_rejected_samples() {
+    let f = instance();
+    assert_eq!(f.initialize(0.0, None, &[]), OK);
+    let mut t = 0.0;
+    let h = 1e-4;
+    // 1e6 clearances (250 m here) is the plausibility limit: 5 m is kept, 1 km is not.
+    for x in [1e308, -1e308, 1e3, -5.0, 0.0] {
+        assert_eq!(f.set_real(&[vr::X, vr::Y], &[x, -x]), OK);
+        assert_eq!(f.do_step(t, h), OK);
+        t += h;
+    }
+    let rejected = f.get_integer(&[vr::REJECTED_SAMPLES]).unwrap()[0];
+    assert_eq!(rejected, 3, "huge and absurd samples are counted, not used");
+    let r = f
+        .get_real(&[vr::MEAN_RADIUS_RATIO, vr::NOISE_STD, vr::CONFIDENCE])
+        .unwrap();
+    assert!(r.iter().all(|x| x.is_finite()), "{r:?}");
+}
+
+#[test]
+fn bad_communication_steps_are_refused_with_the_value() {
+    let f = instance();
+    assert_eq!(f.initialize(0.0, Some(1.0), &[]), OK);
+    for h in [0.0, -1e-3, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1e308] {
+        assert_eq!(f.do_step(0.0, h), ERROR, "h = {h}");
+        let m = f.last_message().unwrap();
+        assert!(
+            m.contains("communicationStepSize") && m.contains(&shown(h)),
+            "{m}"
+        );
+    }
+    for t in [f64::NAN, -1.0, 0.5] {
+        assert_eq!(f.do_step(t, 1e-3), ERROR, "t = {t}");
+        assert!(f.last_message().unwrap().contains("currentCommunicationPoint"));
+    }
+    // Past the stop time, and an enormous step: refused before any work.
+    for h in [1.0 + 1e-6, 2.0, 1e300, f64::MAX] {
+        let start = Instant::now();
+        assert_eq!(f.do_step(0.0, h), ERROR, "h = {h}");
+        assert!(start.elapsed() < Duration::from_secs(1));
+        let m = f.last_message().unwrap();
+        assert!(m.contains("stop time") && m.contains(&shown(h)), "{m}");
+    }
+    // Steps up to the stop time exactly are fine; one more is refused.
+    for k in 0..10 {
+        assert_eq!(f.do_step(k as f64 * 0.1, 0.1), OK);
+    }
+    assert_eq!(f.do_step(1.0, 1e-3), ERROR);
+    assert!(f.last_message().unwrap().contains("stop time"));
+}
+
+/// Without a stop time, an enormous step would push more samples than any run can take: it
+/// is refused at once with the step and the sample count, never left to run for ever.
+#[test]
+fn an_enormous_step_without_stop_time_is_refused_not_run() {
+    for h in [1e300, f64::MAX, 1e12] {
+        let f = instance();
+        assert_eq!(f.initialize(0.0, None, &[]), OK);
+        let start = Instant::now();
+        let s = f.do_step(0.0, h);
+        assert!(start.elapsed() < Duration::from_secs(2), "h = {h}: {:?}", start.elapsed());
+        assert_eq!(s, ERROR, "h = {h}");
+        let m = f.last_message().unwrap();
+        assert!(
+            m.contains("communicationStepSize") && m.contains("samples"),
+            "{m}"
+        );
+        // The model refused: Error, from which Reset leads out.
+        assert_eq!(f.reset(), OK);
+    }
+}

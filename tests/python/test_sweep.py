@@ -39,13 +39,43 @@ def tiny_table(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def scheduler():
-    """An existing one-worker cluster, used through --scheduler (the FMU pair is reused)."""
-    from distributed import LocalCluster
+def scheduler(tmp_path_factory):
+    """An existing cluster, started apart as users do (`dask scheduler`, `dask worker`), in a
+    directory of its own and without this checkout on its path: the client ships the modules and
+    the FMUs. One worker with one thread, so the FMU pair is reused from point to point."""
+    d = tmp_path_factory.mktemp("cluster")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    sfile = d / "scheduler.json"
+    procs = [subprocess.Popen([sys.executable, "-m", "dask", "scheduler", "--host", "127.0.0.1",
+                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sfile)],
+                              cwd=d, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.monotonic() + 60
+        address = None
+        while address is None and time.monotonic() < deadline:
+            try:
+                address = json.loads(sfile.read_text())["address"]
+            except (OSError, ValueError, KeyError):
+                time.sleep(0.05)
+        assert address, "the scheduler did not start"
+        procs.append(subprocess.Popen([sys.executable, "-m", "dask", "worker", "--scheduler-file",
+                                       str(sfile), "--nthreads", "1", "--nworkers", "1",
+                                       "--no-dashboard", "--local-directory", str(d / "worker")],
+                                      cwd=d, env=env, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL))
+        from distributed import Client
 
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
-                      dashboard_address=None, silence_logs=40) as cluster:
-        yield cluster.scheduler_address
+        with Client(address, timeout=30) as c:
+            c.wait_for_workers(1, timeout=60)
+        yield address
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in reversed(procs):
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
 
 
 # --- study files -------------------------------------------------------------------------------

@@ -58,7 +58,12 @@ fn non_finite_reals_are_refused_at_set_in_every_settable_state() {
             assert_names(&f, v.name, &shown(x));
             assert_eq!(f.setup_experiment(None, 0.0, None), OK);
             assert_eq!(f.enter_initialization_mode(), OK);
-            assert_eq!(set(&f, v, x), ERROR, "{} = {x} in InitializationMode", v.name);
+            assert_eq!(
+                set(&f, v, x),
+                ERROR,
+                "{} = {x} in InitializationMode",
+                v.name
+            );
             assert_eq!(f.exit_initialization_mode(), OK, "{:?}", f.last_message());
             if v.causality == Causality::Input {
                 assert_eq!(set(&f, v, x), ERROR, "{} = {x} in StepComplete", v.name);
@@ -160,7 +165,12 @@ fn every_parameter_at_its_range_limits_initialises_or_is_refused_by_name() {
 fn absurd_parameter_combinations_are_refused_at_initialisation() {
     // (assignments, the parameter the message must name, the value it must show)
     let cases: &[(&[(u32, f64)], &[(u32, i32)], &str, &str)] = &[
-        (&[], &[(vr::WINDOW_LEN, 256), (vr::HOP, 1000)], "hop", "1000"),
+        (
+            &[],
+            &[(vr::WINDOW_LEN, 256), (vr::HOP, 1000)],
+            "hop",
+            "1000",
+        ),
         (&[], &[(vr::WINDOW_LEN, 3)], "window_len", "3"),
         (
             &[(vr::NO_TOUCHDOWN_RATIO, 0.9), (vr::CONTACT_RATIO, 0.5)],
@@ -235,7 +245,14 @@ fn absurd_inputs_are_counted_as_rejected_samples() {
 fn bad_communication_steps_are_refused_with_the_value() {
     let f = instance();
     assert_eq!(f.initialize(0.0, Some(1.0), &[]), OK);
-    for h in [0.0, -1e-3, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1e308] {
+    for h in [
+        0.0,
+        -1e-3,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        -1e308,
+    ] {
         assert_eq!(f.do_step(0.0, h), ERROR, "h = {h}");
         let m = f.last_message().unwrap();
         assert!(
@@ -245,7 +262,11 @@ fn bad_communication_steps_are_refused_with_the_value() {
     }
     for t in [f64::NAN, -1.0, 0.5] {
         assert_eq!(f.do_step(t, 1e-3), ERROR, "t = {t}");
-        assert!(f.last_message().unwrap().contains("currentCommunicationPoint"));
+        assert!(
+            f.last_message()
+                .unwrap()
+                .contains("currentCommunicationPoint")
+        );
     }
     // Past the stop time, and an enormous step: refused before any work.
     for h in [1.0 + 1e-6, 2.0, 1e300, f64::MAX] {
@@ -272,7 +293,11 @@ fn an_enormous_step_without_stop_time_is_refused_not_run() {
         assert_eq!(f.initialize(0.0, None, &[]), OK);
         let start = Instant::now();
         let s = f.do_step(0.0, h);
-        assert!(start.elapsed() < Duration::from_secs(2), "h = {h}: {:?}", start.elapsed());
+        assert!(
+            start.elapsed() < Duration::from_secs(2),
+            "h = {h}: {:?}",
+            start.elapsed()
+        );
         assert_eq!(s, ERROR, "h = {h}");
         let m = f.last_message().unwrap();
         assert!(

@@ -97,6 +97,16 @@ impl FmuModel for RotorTdb {
         step: f64,
         log: &mut dyn EventLog,
     ) -> Result<StepOutcome, String> {
+        // Each integrator step is at most max_step long: a communication step needing more
+        // than max_steps of them would fail anyway, after minutes of work. Say so at once.
+        let needed = step / vars.max_step;
+        if needed > f64::from(vars.max_steps) {
+            return Ok(StepOutcome::Terminate(format!(
+                "communicationStepSize = {step:e} s needs at least {needed:e} integrator steps of \
+                 max_step = {:e} s, more than max_steps = {}",
+                vars.max_step, vars.max_steps
+            )));
+        }
         let before = self.plant.outputs();
         self.plant.set_amb_force(vars.amb_force_x, vars.amb_force_y);
         match self.plant.advance_to(time + step - self.start_time) {

@@ -785,31 +785,28 @@ def _fmu_bytes() -> tuple[dict[str, bytes], str]:
 
 
 def _progress(total: int, initial: int, enabled: bool):
-    try:
+    """A tqdm bar on a terminal; elsewhere (a log file, CI) a line every tenth of the study."""
+    if enabled and sys.stderr.isatty():
         from tqdm import tqdm
-    except ImportError:  # pragma: no cover
-        tqdm = None
-    if tqdm is not None:
-        return tqdm(total=total, initial=initial, unit="pt", disable=not enabled, smoothing=0.1,
-                    dynamic_ncols=True)
 
-    class Plain:
+        return tqdm(total=total, initial=initial, unit="pt", smoothing=0.1, dynamic_ncols=True)
+
+    class Lines:
         def __init__(self):
-            self.n = initial
+            self.n, self.note, self.every = initial, "", max(1, total // 10)
 
         def update(self, k=1):
             self.n += k
-            if enabled:
-                sys.stderr.write(f"\r  {self.n}/{total} points")
+            if enabled and (self.n % self.every == 0 or self.n == total):
+                print(f"  {self.n}/{total} points{self.note}", file=sys.stderr, flush=True)
 
         def set_postfix_str(self, s):
-            pass
+            self.note = f", {s}"
 
         def close(self):
-            if enabled:
-                sys.stderr.write("\n")
+            pass
 
-    return Plain()
+    return Lines()
 
 
 def run_study(study: Study, workers: int | None = None, scheduler: str | None = None,
@@ -823,10 +820,9 @@ def run_study(study: Study, workers: int | None = None, scheduler: str | None = 
         log(f"sweep: dropped an unfinished last line of {study.output} (a write cut short)")
     known = {t["point_id"] for t in all_tasks}
     foreign = len(set(table.done) - known)
-    todo = [t for t in all_tasks if t["point_id"] not in table.done]
-    if max_points is not None:
-        todo = todo[:max_points]
-    done_before = len(all_tasks) - len([t for t in all_tasks if t["point_id"] not in table.done])
+    missing = [t for t in all_tasks if t["point_id"] not in table.done]
+    done_before = len(all_tasks) - len(missing)
+    todo = missing[:max_points] if max_points is not None else missing
     log(f"sweep {study.name}: {len(all_tasks)} points ({study.method}), {done_before} already in "
         f"{study.output}, {len(todo)} to run" + (f"; {foreign} rows of other settings kept" if foreign else ""))
     summary = {"points": len(all_tasks), "already_done": done_before, "computed": 0, "failed": 0,
@@ -858,7 +854,8 @@ def run_study(study: Study, workers: int | None = None, scheduler: str | None = 
             client.register_plugin(FmuPlugin(fmus, key), name=plugin_name)
             nworkers = len(client.scheduler_info().get("workers", {}))
             summary["workers"] = nworkers
-            log(f"  on {nworkers} worker(s) at {client.scheduler.address}")
+            log(f"  on {nworkers} worker(s) at {client.scheduler.address}"
+                + ("" if nworkers else ": waiting for workers to join"))
             futures = [client.submit(run_task, t, plugin_name, pure=False, key=f"point-{t['point_id']}")
                        for t in todo]
             by_key = {f.key: t for f, t in zip(futures, todo)}

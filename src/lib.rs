@@ -23,7 +23,6 @@
 #![deny(unsafe_code)]
 
 use fmu_export::{Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
-use orbit_class::OrbitClass;
 use orbit_id::{Decision, Detector, Settings, Taper};
 use serde::{Deserialize, Serialize};
 
@@ -250,11 +249,6 @@ impl FmuModel for OrbitIdentifier {
 }
 
 fmu_export::export_fmu!(OrbitIdentifier);
-
-/// The class an output code stands for (for users of the crate's Rust API).
-pub fn class_of(code: i32) -> Option<OrbitClass> {
-    OrbitClass::from_code(code)
-}
 
 #[cfg(test)]
 mod tests {

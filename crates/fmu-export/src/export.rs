@@ -7,7 +7,7 @@
 //!   to the importer's logger instead of unwinding into C;
 //! - never keep global state: everything lives in the instance the importer passes back.
 
-use core::ffi::{CStr, c_char, c_int, c_void};
+use core::ffi::{CStr, c_int, c_void};
 use std::ffi::CString;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
@@ -878,9 +878,6 @@ pub unsafe fn get_other_status<M: FmuModel>(
         })
     }
 }
-
-#[doc(hidden)]
-pub type CChar = c_char;
 
 #[cfg(test)]
 mod tests {

@@ -76,7 +76,7 @@ RESULT_COLUMNS = (
     + ["accuracy", "truth_onset", "latency", "peak_contact_force", "peak_tdb_temperature",
        "final_speed", "final_inner_race_speed", "final_truth", "final_ident"]
 )
-TAIL_COLUMNS = ["status", "error", "sim_wall_time", "worker", "finished_at"]
+TAIL_COLUMNS = ["status", "error", "sim_wall_time", "worker", "fmu_build", "finished_at"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -659,6 +659,7 @@ def run_task(task: dict, plugin_name: str) -> dict:
     worker = get_worker()
     plugin = worker.plugins[plugin_name]
     row["worker"] = plugin.worker_name
+    row["fmu_build"] = plugin.key
     pair = None
     try:
         pair = plugin.pair()
@@ -850,6 +851,10 @@ def run_study(study: Study, workers: int | None = None, scheduler: str | None = 
                 for f in (HERE / "cosim.py", HERE / "sweep.py"):
                     client.upload_file(str(f), load=False)
             fmus, key = _fmu_bytes()
+            others = sum(1 for r in table.done.values() if r.get("fmu_build") not in (None, key))
+            if others:
+                log(f"  note: {others} finished rows were computed with another build of the FMUs "
+                    f"(column fmu_build); this build is {key}")
             plugin_name = f"touchdown-fmus-{key}"
             client.register_plugin(FmuPlugin(fmus, key), name=plugin_name)
             nworkers = len(client.scheduler_info().get("workers", {}))
@@ -868,7 +873,7 @@ def run_study(study: Study, workers: int | None = None, scheduler: str | None = 
                         row = fut.result()
                     except Exception as e:  # a worker died, the task was lost, ...
                         row = {"point_id": t["point_id"], "point": t["point"], **t["varied"],
-                               "status": "error", "error": f"{type(e).__name__}: {e}"}
+                               "status": "error", "error": f"{type(e).__name__}: {e}", "fmu_build": key}
                     table.append(row)
                     summary["computed"] += 1
                     if row.get("status") != "ok":

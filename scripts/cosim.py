@@ -74,6 +74,7 @@ class Unit:
             instanceName=name,
         )
         self.fmu.instantiate()
+        self.initialized = False
 
     def refs(self, names: list[str]) -> dict[str, list]:
         """Value references grouped by type, in the order of `names`."""
@@ -115,11 +116,25 @@ class Unit:
         return out
 
     def free(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
+        """Terminates if it was initialised, then always frees the instance and removes the
+        unpacked FMU; a refused Terminate (after a failed step) does not hide the first error."""
+        from fmpy.fmi1 import FMICallException
+
+        try:
+            if self.initialized:
+                self.fmu.terminate()
+        except FMICallException:
+            pass
+        finally:
+            self._release()
+
+    def _release(self):
         import shutil
 
-        shutil.rmtree(self.dir, ignore_errors=True)
+        try:
+            self.fmu.freeInstance()
+        finally:
+            shutil.rmtree(self.dir, ignore_errors=True)
 
 
 @dataclass
@@ -160,6 +175,7 @@ def run(
         for u in (plant, ident):
             u.fmu.enterInitializationMode()
             u.fmu.exitInitializationMode()
+            u.initialized = True
         p_refs = plant.refs(PLANT_OUTPUTS)
         i_refs = ident.refs(ID_OUTPUTS)
         x_in = [ident.vars["x"].valueReference, ident.vars["y"].valueReference]

@@ -797,12 +797,14 @@ impl<M: FmuModel> Instance<M> {
 
 fn range_message(v: &VariableInfo, x: f64, shown: &str) -> Result<(), String> {
     v.check_range(x).map_err(|e| {
+        // Dimensionless variables (unit "1") are shown without a unit.
+        let unit = v.unit.filter(|u| *u != "1");
         let mut m = format!("`{}` = {shown}", v.name);
-        if let Some(u) = v.unit {
+        if let Some(u) = unit {
             let _ = write!(m, " {u}");
         }
         let _ = write!(m, " refused: {e}");
-        if let Some(u) = v.unit
+        if let Some(u) = unit
             && !matches!(e, crate::vars::RangeError::NotFinite)
         {
             let _ = write!(m, " {u}");

@@ -124,8 +124,23 @@ impl fmt::Display for RangeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RangeError::NotFinite => f.write_str("expected a finite number"),
-            RangeError::BelowMin(m) => write!(f, "expected at least {m:e}"),
-            RangeError::AboveMax(m) => write!(f, "expected at most {m:e}"),
+            RangeError::BelowMin(m) => write!(f, "expected at least {}", Number(*m)),
+            RangeError::AboveMax(m) => write!(f, "expected at most {}", Number(*m)),
+        }
+    }
+}
+
+/// A number as people write it: plain between 1e-3 and 1e6, in exponent form outside.
+#[derive(Debug, Clone, Copy)]
+pub struct Number(pub f64);
+
+impl fmt::Display for Number {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-3..1e6).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
         }
     }
 }

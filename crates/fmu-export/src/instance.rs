@@ -775,6 +775,25 @@ impl<M: FmuModel> Instance<M> {
         let payload = serial::open(M::info().guid, bytes).map_err(|msg| self.error(C, &msg))?;
         let snapshot: Snapshot<M> = postcard::from_bytes(payload)
             .map_err(|e| self.error(C, &format!("the state payload does not decode: {e}")))?;
+        // Only states fmi2GetFMUstate can be called in, and that this FMU enters: a state
+        // such as StepInProgress would leave an instance that cannot even be freed.
+        if !matches!(
+            snapshot.state,
+            State::Instantiated
+                | State::InitializationMode
+                | State::StepComplete
+                | State::StepFailed
+                | State::Terminated
+                | State::Error
+        ) {
+            return Err(self.error(
+                C,
+                &format!(
+                    "inconsistent FMU state: state {}, which no FMU state is taken in",
+                    snapshot.state.name()
+                ),
+            ));
+        }
         // Error is reached without a model when fmi2ExitInitializationMode fails; nothing
         // allowed in Error uses the model.
         if snapshot.model.is_none()

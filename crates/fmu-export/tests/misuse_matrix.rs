@@ -1033,3 +1033,32 @@ fn unavailable_statuses_are_discard() {
         "{log:?}"
     );
 }
+
+/// Regression (found by fuzzing DeSerializeFMUstate): a well-sealed state whose recorded
+/// state is StepInProgress, StepCanceled or Fatal was accepted; set, it left an instance that
+/// fmi2FreeInstance refused to free (a leak) or that nothing could use.
+#[test]
+fn deserialized_states_in_states_never_entered_are_refused() {
+    let raw = Raw::new("crafted");
+    raw.initialize();
+    assert_eq!(raw.step(0.1), OK);
+    let h = raw.get_state();
+    let bytes = raw.serialize(h);
+    let payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
+    // postcard writes the state first, as its variant index.
+    assert_eq!(payload[0], 2, "StepComplete");
+    for (index, name) in [(3u8, "StepInProgress"), (5, "StepCanceled"), (8, "Fatal")] {
+        let mut crafted = payload.clone();
+        crafted[0] = index;
+        let sealed = fmu_export::serial::seal(GUID, &crafted);
+        let mut s: fmi2FMUstate = core::ptr::null_mut();
+        // SAFETY: live component, readable bytes, writable handle.
+        let status = unsafe {
+            (API.de_serialize_fmu_state)(raw.c, sealed.as_ptr().cast(), sealed.len(), &mut s)
+        };
+        assert_eq!(status, ERROR, "{name} accepted");
+        let log = raw.take_log();
+        assert!(log.iter().any(|(_, m)| m.contains(name)), "{log:?}");
+    }
+    assert_eq!(raw.state(), State::StepComplete);
+}

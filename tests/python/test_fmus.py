@@ -189,3 +189,18 @@ def test_readme_variable_tables_are_current():
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "variable_tables.py"), "--check"],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+
+
+def _scenario_entries():
+    return json.loads((SCENARIOS / "index.json").read_text())["scenarios"]
+
+
+@pytest.mark.parametrize("entry", _scenario_entries(), ids=lambda e: e["name"])
+def test_each_scenario_shows_its_documented_response_under_fmpy(entry):
+    start = json.loads((SCENARIOS / entry["file"]).read_text())
+    r = simulate_fmu(str(PLANT), stop_time=entry["stop_time"], output_interval=1e-4,
+                     start_values=start, output=["orbit_truth"])
+    for span in entry["expected"]:
+        sel = (r["time"] >= span["from"]) & (r["time"] <= span["to"])
+        share = np.mean(r["orbit_truth"][sel] == span["code"])
+        assert share >= 0.99, f"{entry['name']} {span}: {share:.3f}"

@@ -279,6 +279,19 @@ def main() -> int:
               + (f" (never: {', '.join(missed)})" if missed else "")
               + f"; the slowest {1e3 * worst[2]:.0f} ms in {worst[1]}, {worst[0]:.2f} of its two-window target "
               + ("(met)" if worst[0] <= 1 and not missed else "(MISSED)"))
+    md += ["", "## Compute cost", ""]
+    bench = ROOT / "docs" / "benchmarks" / "results.json"
+    if bench.exists():
+        b = json.loads(bench.read_text())
+        rust = b["identifier"]["rust"]
+        lat = rust["latency"]["all"]
+        md.append(f"From the identifier benchmark (`scripts/bench`, [benchmarks.md](benchmarks.md), measured "
+                  f"{b['date']}): {rust['per_sample_ns']:.0f} ns per sample on average at the default settings "
+                  f"({rust['settings']['window_len']}-sample window, FFT {rust['settings']['fft_len']}, hop "
+                  f"{rust['settings']['hop']}), p99 {lat['p99_ns'] / 1e3:.1f} µs per sample: "
+                  f"{100 * rust['per_sample_ns'] / 100e3:.2f} % of a 100 µs (10 kHz) control cycle on average.")
+    else:
+        md.append("Run `scripts/bench` for the identifier's cost per sample (docs/benchmarks.md).")
     md.append("")
     (a.out / "validation.md").write_text("\n".join(md) + "\n")
     print("\n".join(md))

@@ -301,9 +301,11 @@ def simulate(params: dict, t_end: float, t_eval: np.ndarray, method: str = "RK45
         segments += 1
         if sol.status < 0:
             raise RuntimeError(f"solve_ivp ({method}) failed at t = {t}: {sol.message}")
-        keep = len(sol.t) - (1 if extra and sol.status == 0 else 0)
-        ts.extend(sol.t[:keep].tolist())
-        ys.extend(sol.y.T[:keep])
+        st = np.asarray(sol.t, dtype=float)
+        keep = len(st) - (1 if extra and sol.status == 0 else 0)
+        if keep > 0:  # a segment ended by an event may hold no grid point
+            ts.extend(st[:keep].tolist())
+            ys.extend(np.asarray(sol.y, dtype=float).T[:keep])
         if sol.status == 1:
             t = float(sol.t_events[0][0])
             y = np.array(sol.y_events[0][0])

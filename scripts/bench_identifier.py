@@ -94,8 +94,8 @@ def main() -> int:
         rust = json.loads(rust_out.read_text())
     result["rust"] = {k: v for k, v in rust.items() if k != "analyses"}
 
-    t_vec, dec_vec = best_of(lambda: ref.run_vectorised(x, y, s), 2 if quick else 3)
-    t_str, dec_str = best_of(lambda: ref.run_streaming(x, y, s), 1)
+    t_vec, dec_vec = best_of(lambda: ref.run_vectorised(x, y, s), 3 if quick else 5)
+    t_str, dec_str = best_of(lambda: ref.run_streaming(x, y, s), 1 if quick else 2)
     result["numpy"] = {
         "vectorised_s": t_vec, "vectorised_per_sample_ns": 1e9 * t_vec / len(x),
         "streaming_s": t_str, "streaming_per_sample_ns": 1e9 * t_str / len(x),

@@ -261,7 +261,10 @@ def main() -> int:
         if r is None:
             return None
         key = {1e3: "rtf_1ms", 1e4: "rtf_01ms"}.get(rate)
-        return 1e6 / (r[key] * rate) if key else None
+        if not key:
+            return None
+        # The RTF runs read the outputs once per point: take that call out.
+        return 1e6 / (r[key] * rate) - plant["rust"].get("outputs_ns", 0.0) / 1e3
 
     # ---- document ----------------------------------------------------------------------------
     L = []
@@ -320,10 +323,10 @@ def main() -> int:
       "binary (`crates/orbit-id/benches/reference_compare.rs`) and to the NumPy ports "
       "(`scripts/reference/orbit_id_numpy.py`, the reference implementations of the algorithm).")
     w("")
-    w("| implementation | time per sample | whole signal |")
+    w("| implementation (best of: Rust 15, vectorised 5, streaming 2 runs; quick mode fewer) | time per sample | whole signal |")
     w("| --- | --- | --- |")
     n = ident["signal"]["samples"]
-    w(f"| Rust `Detector::push` (best of 7) | {fmt_ns(r_ns)} | {r_ns * n / 1e6:.1f} ms |")
+    w(f"| Rust `Detector::push` (best of 15) | {fmt_ns(r_ns)} | {r_ns * n / 1e6:.1f} ms |")
     w(f"| NumPy vectorised (cumulative sums, loop over hops, `numpy.fft.fft` per window) | {fmt_ns(v_ns)} | "
       f"{ident['numpy']['vectorised_s'] * 1e3:.0f} ms |")
     w(f"| NumPy streaming (`push(x, y)` per sample, running sums, FFT per hop) | {fmt_ns(s_ns)} | "
@@ -513,8 +516,8 @@ def main() -> int:
       "*fmpy, Rust master's loop*: the Rust master's loop call for call in Python (8 FMI calls, 7 values "
       "recorded). *lean fmpy loop*: exchange x, y and step both units, nothing recorded (4 FMI calls): the "
       "floor of any fmpy master.")
-    w("*plant alone*: the Rust plant's own integration per communication step of the same scenario, from its "
-      "real-time factor at that step (Plant section), without FMI, identifier or master.")
+    w("*plant alone*: the Rust plant's own integration per communication step of the same scenario (from its "
+      "real-time factor at that step, less one `outputs()` call), without FMI, identifier or master.")
     w("")
     w("Totals (fmpy: the loop alone; fmpy.ssp and Rust: whole runs with their fixed costs): " + "; ".join(
         f"{r['rate_hz'] / 1e3:g} kHz: fmpy {r['fmpy_s']:.2f} s for {r['stop_time']:g} s simulated, fmpy.ssp "
@@ -539,6 +542,7 @@ def main() -> int:
       "plant's integration (column *plant alone*), the plant's `outputs()` (twice per `doStep`, see the "
       "Plant section) and the identifier's FMU layer (perf profile below).")
     w("")
+    oid_factor = None
     rp = co.get("rust_profile")
     if rp and rp.get("dso_percent"):
         d = rp["dso_percent"]
@@ -551,6 +555,7 @@ def main() -> int:
         rr = next((r for r in co["rates"] if r["rate_hz"] == 1e4), None)
         if oid and rr:
             per = oid / 100 * rr["rust_us_per_step"] * 1e3
+            oid_factor = per / r_ns
             w(f"`OrbitIdentifier.so` at {oid:.0f} % is about {fmt_ns(per)} per communication step, against "
               f"{fmt_ns(r_ns)} for `Detector::push` alone: the FMU layer around the detector (fmu-export's "
               "state checks and dispatch, the sampling-grid loop `push_until`, `write_outputs`) costs more than "
@@ -579,7 +584,8 @@ def main() -> int:
       + (f"{peak / 1024:.1f} MiB" if peak else "not available (no /usr/bin/time)")
       + f". RSS sampled from `/proc/<pid>/status` every 10 ms ({len(rsamp)} samples) goes from {first:.1f} MiB "
       f"(10 % into the run) to {last:.1f} MiB; less the trace the master has recorded by then it stays between "
-      f"{min(net):.1f} and {max(net):.1f} MiB. `touchdown-cosim` keeps its whole trace in memory (8 columns, "
+      f"{min(net):.1f} and {max(net):.1f} MiB (the spread: `Vec` reallocations, and the mapping from wall "
+      "time to steps). `touchdown-cosim` keeps its whole trace in memory (8 columns, "
       f"{mem['trace_bytes_per_step']} B per step, {trace_mib:.0f} MiB for this run, doubled transiently when a "
       "`Vec` grows): that growth is the master's own record, not the FMUs. Without a record, the lean fmpy loop "
       f"runs the same two FMUs for {mem['lean_fmpy_stop_time']:g} s"
@@ -600,26 +606,15 @@ def main() -> int:
         if name.startswith("Rust master"):
             r = next(r for r in co["rates"] if name.endswith(f"{r['rate_hz'] / 1e3:g} kHz"))
             pa = plant_alone(r["rate_hz"])
-            w(f"  Profile: the Rust master spends {r['rust_us_per_step']:.2f} µs per step"
-              + (f", of which {pa:.2f} µs is the plant integrating {1e3 / r['rate_hz']:g} ms of contact dynamics "
-                 "(its real-time factor); the identifier's push costs well under 0.1 µs, and the remaining "
-                 f"{r['rust_us_per_step'] - pa:.2f} µs are the two FMU wrappers and the `fmi` crate's calls "
-                 "(not profiled further)"
-                 if pa else "") + "; the fmpy master spends "
-              f"{r['fmpy_us_per_step']:.1f} µs, of which the lean loop's {r['fmpy_lean_us_per_step']:.1f} µs is the "
-              "minimum any fmpy master pays (Python loop and 4 FMI calls) and the rest is `record` reading 25 "
-              "outputs through 6 more FMI calls"
-              + (f"; the Rust master's own loop written with fmpy costs {r['fmpy_mirror_us_per_step']:.1f} µs "
-                 f"({r['ratio_mirror_over_rust']:.0f}×)" if "fmpy_mirror_us_per_step" in r else "")
-              + ". The Python overhead per step is roughly fixed, while the Rust "
-              "master's cost per step is mostly physics, which grows with the step length: at 1 kHz each step "
-              "carries 1 ms of contact dynamics. At 10 and 100 kHz the physics per step is small and the Rust "
-              "master's time is mostly the FMUs' per-step overhead: `Plant::outputs()` "
-              + (f"({fmt_ns(pr['outputs_ns'])} per call; RotorTdb's `do_step` in `rotor-tdb/src/lib.rs` calls it "
-                 "twice per step, once before the step only for its event log, even when logging is off) "
-                 if "outputs_ns" in pr else "")
-              + "and the OrbitIdentifier FMU layer (see the perf profile above). Those are the places to make "
-              "the Rust side faster; the fmpy side cannot drop below the lean loop.")
+            parts = [f"Rust master {r['rust_us_per_step']:.2f} µs per step"]
+            if pa:
+                parts.append(f"of which the plant's integration of {1e3 / r['rate_hz']:g} ms is {pa:.2f} µs")
+            if "outputs_ns" in pr:
+                parts.append(f"two `Plant::outputs()` calls per `doStep` ≈ {2 * pr['outputs_ns'] / 1e3:.2f} µs")
+            w("  Profile: " + ", ".join(parts) + f"; fmpy master {r['fmpy_us_per_step']:.1f} µs, of which the lean "
+              f"loop's {r['fmpy_lean_us_per_step']:.1f} µs is the floor of any fmpy master"
+              + (f"; the Rust master's own loop written with fmpy {r['fmpy_mirror_us_per_step']:.1f} µs "
+                 f"({r['ratio_mirror_over_rust']:.0f}×)" if "fmpy_mirror_us_per_step" in r else "") + ".")
         elif name.startswith("Plant"):
             rk1 = rk["wall_s"] / pr["wall_1ms_s"]
             w(f"  Profile: per right-hand-side evaluation the Rust code is "
@@ -631,6 +626,22 @@ def main() -> int:
               "free 4th-order interpolant) so that communication points do not cut the steps.")
         else:
             w("  Profile: see the identifier section (per-push costs and the streaming profile).")
+    r10 = next((r for r in co["rates"] if r["rate_hz"] == 1e4), None)
+    saving = (f"{100 * 1.5 * pr.get('outputs_ns', 0) / 1e3 / r10['rust_us_per_step']:.0f} %" if r10 else "a share")
+    if any(m_[0].startswith("Rust master") for m_ in misses):
+        w("")
+        w("Why the masters' ratio falls short: fmpy's cost per step is fixed Python work (the loop, ctypes "
+          "marshalling, status checks, and in `scripts/cosim.py` reading 25 outputs per step), while the Rust "
+          "master's cost per step is the FMUs' own work. At 1 kHz each step carries 1 ms of contact dynamics, so "
+          "physics dominates and no master can be much cheaper than the plant. At 10 and 100 kHz the physics per "
+          "step is small and the FMUs' per-step overhead dominates the Rust master: RotorTdb's `do_step` "
+          "(`rotor-tdb/src/lib.rs`) calls `Plant::outputs()` twice, once before the step only for its event "
+          "log even when logging is off, and `outputs()` walks the 100 truth bins twice (`classify()` and "
+          "`stats()` in `crates/rotor-dynamics/src/truth.rs`); the OrbitIdentifier FMU layer costs "
+          + (f"about {oid_factor:.0f} times" if oid_factor else "more than") + " the detector's push (perf profile above). Removing the first `outputs()` call and computing the "
+          "truth statistics once per call would save about " + saving + " of the Rust master's time at 10 kHz "
+          "(estimate from the figures above, not measured). The Rust master itself (`crates/cosim`) is a small "
+          "share of its own profile.")
     w("")
     w("## What is not measured")
     w("")

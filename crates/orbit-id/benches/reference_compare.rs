@@ -6,7 +6,7 @@
 //!
 //! `SIGNAL.f64` holds interleaved little-endian `x, y` pairs (m); `WINDOWS` is a
 //! comma-separated list of window lengths for the cost-vs-window sweep. Writes to `OUT.json`:
-//! the best-of-7 time per sample over the whole signal (no per-push timer), the per-push
+//! the best-of-15 time per sample over the whole signal (no per-push timer), the per-push
 //! latency distribution (mean, p50, p99, p99.9, max: all pushes, the hop pushes with the FFT,
 //! the pushes that finish an analysis), every analysis (sample index, class, raw class, mean
 //! radius ratio, dominant and whirl frequency) for the cross-check against the NumPy ports,
@@ -125,7 +125,7 @@ fn main() {
         }
         t0.elapsed().as_nanos() as f64 / 100_000.0
     };
-    let per_sample = throughput(&settings, &x, &y, 7);
+    let per_sample = throughput(&settings, &x, &y, 15);
     let (all, hops, fin, analyses) = latency(&settings, &x, &y);
 
     let mut sweep = Vec::new();

@@ -60,7 +60,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         rj = Path(tmp) / "plant.json"
         subprocess.run([rust_bin, str(rj), SCENARIO, repr(t_cmp), repr(DT_OUT),
-                        ",".join(map(repr, stiff)), ",".join(map(repr, times)), "3" if quick else "5"],
+                        ",".join(map(repr, stiff)), ",".join(map(repr, times)), "5" if quick else "15"],
                        check=True)
         rust = json.loads(rj.read_text())
     cmp_ = rust.pop("compare")

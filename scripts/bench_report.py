@@ -410,7 +410,7 @@ def main() -> int:
     w("")
     w("| implementation | wall time | RHS evaluations | SciPy / Rust |")
     w("| --- | --- | --- | --- |")
-    w(f"| Rust plant, `advance_to` every {plant['dt_out'] * 1e3:g} ms, integration only (best of 5) | "
+    w(f"| Rust plant, `advance_to` every {plant['dt_out'] * 1e3:g} ms, integration only (best of 15; quick mode 5) | "
       f"{pr['wall_s'] * 1e3:.2f} ms | {pr['steps']} steps × 6 | |")
     if "wall_with_outputs_s" in pr:
         w(f"| Rust plant, the same reading every output at each point (as the FMU does) | "

@@ -90,6 +90,17 @@ impl FmuModel for RotorTdb {
         })
     }
 
+    /// A deserialized plant must carry valid parameters, the same as the parameter
+    /// variables: altered bytes could otherwise ask for, say, a min_step of 1e-300.
+    fn check_restored(&self, vars: &Variables) -> Result<(), String> {
+        let p = self.plant.params();
+        p.validate().map_err(|e| e.to_string())?;
+        if *p != params_from(vars)? {
+            return Err("the plant's parameters differ from the parameter variables".into());
+        }
+        Ok(())
+    }
+
     fn do_step(
         &mut self,
         vars: &mut Variables,
@@ -107,7 +118,8 @@ impl FmuModel for RotorTdb {
                 vars.max_step, vars.max_steps
             )));
         }
-        let before = self.plant.outputs();
+        // The outputs before the step are only needed to log what changed.
+        let before = log.enabled().then(|| self.plant.outputs());
         self.plant.set_amb_force(vars.amb_force_x, vars.amb_force_y);
         match self.plant.advance_to(time + step - self.start_time) {
             Ok(()) => {}
@@ -118,7 +130,7 @@ impl FmuModel for RotorTdb {
         }
         let after = self.plant.outputs();
         write_outputs(vars, &after);
-        if log.enabled() {
+        if let Some(before) = before {
             let t = time + step;
             if after.in_contact != before.in_contact {
                 log.event(format_args!(

@@ -536,7 +536,7 @@ impl Plant {
             rotor_temperature: y[ITR],
             effective_clearance: cs.effective_clearance,
             in_contact: cs.in_contact,
-            orbit_truth: self.state.truth.classify(),
+            orbit_truth: self.state.truth.classify_stats(&ws),
             tdb_x: y[IXH],
             tdb_y: y[IYH],
             penetration: cs.penetration,

@@ -134,7 +134,11 @@ impl TruthWindow {
     }
 
     pub fn classify(&self) -> OrbitClass {
-        let s = self.stats();
+        self.classify_stats(&self.stats())
+    }
+
+    /// The orbit class from window statistics already computed by [`stats`](Self::stats).
+    pub fn classify_stats(&self, s: &WindowStats) -> OrbitClass {
         if s.contact_time <= 0.0 {
             OrbitClass::NoTouchdown
         } else if s.duty < self.duty_threshold {

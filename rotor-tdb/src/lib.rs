@@ -110,8 +110,10 @@ impl FmuModel for RotorTdb {
     ) -> Result<StepOutcome, String> {
         // Each integrator step is at most max_step long: a communication step needing more
         // than max_steps of them would fail anyway, after minutes of work. Say so at once.
-        let needed = step / vars.max_step;
-        if needed > f64::from(vars.max_steps) {
+        // (The span is measured from the plant's own clock, which a restored state sets.)
+        let span = time + step - self.start_time - self.plant.time();
+        let needed = span / vars.max_step;
+        if !(needed <= f64::from(vars.max_steps)) {
             return Ok(StepOutcome::Terminate(format!(
                 "communicationStepSize = {step:e} s needs at least {needed:e} integrator steps of \
                  max_step = {:e} s, more than max_steps = {}",

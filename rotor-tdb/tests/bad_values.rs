@@ -364,3 +364,41 @@ fn an_enormous_step_is_discarded_at_once() {
         assert_eq!(f.last_successful_time(), Ok(0.0));
     }
 }
+
+/// Regression (found by fuzzing DeSerializeFMUstate): a well-sealed state whose plant
+/// parameters were altered (here min_step 1e-300) was accepted, and stepping it then ran for
+/// minutes. The restored plant's parameters are now validated and compared with the
+/// parameter variables.
+#[test]
+fn a_deserialized_state_with_altered_plant_parameters_is_refused() {
+    let marker = 3.21e-13;
+    let f = plant(None, &[(vr::MIN_STEP, marker)], &[]);
+    assert_eq!(f.do_step(0.0, 1e-3), OK);
+    let s = f.get_fmu_state(None).unwrap();
+    let bytes = f.serialize_fmu_state(s).unwrap();
+    let mut payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
+    let pattern = marker.to_le_bytes();
+    let at: Vec<usize> = payload
+        .windows(8)
+        .enumerate()
+        .filter(|(_, w)| *w == pattern)
+        .map(|(i, _)| i)
+        .collect();
+    assert!(
+        at.len() >= 2,
+        "the variables and the plant both hold min_step: {at:?}"
+    );
+    // The first is the variable; the others are the plant's copy.
+    for i in &at[1..] {
+        payload[*i..*i + 8].copy_from_slice(&1e-300f64.to_le_bytes());
+    }
+    let sealed = fmu_export::serial::seal(GUID, &payload);
+    assert_eq!(f.deserialize_fmu_state(&sealed), Err(ERROR));
+    let m = message(&f);
+    assert!(
+        m.contains("inconsistent FMU state") && m.contains("min_step"),
+        "{m}"
+    );
+    // The untouched bytes still deserialize.
+    assert!(f.deserialize_fmu_state(&bytes).is_ok());
+}

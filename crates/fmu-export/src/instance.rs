@@ -810,6 +810,11 @@ impl<M: FmuModel> Instance<M> {
                 ),
             ));
         }
+        if let Some(model) = &snapshot.model {
+            model
+                .check_restored(&snapshot.vars)
+                .map_err(|msg| self.error(C, &format!("inconsistent FMU state: {msg}")))?;
+        }
         Ok(self.store(Box::new(snapshot)))
     }
 }

@@ -92,6 +92,13 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
         log: &mut dyn EventLog,
     ) -> Result<StepOutcome, String>;
 
+    /// Called by `fmi2DeSerializeFMUstate` on a model decoded from bytes, which may have
+    /// been altered: checks what initialisation would have validated (an error names what is
+    /// wrong). The default accepts.
+    fn check_restored(&self, _vars: &Self::Vars) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Called after `fmi2Set*` changed a tunable parameter between steps (`vars` holds the new
     /// value). The default accepts the change without doing anything.
     fn tunable_changed(&mut self, _vars: &Self::Vars, _name: &str) -> Result<(), String> {

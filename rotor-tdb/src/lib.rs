@@ -98,6 +98,9 @@ impl FmuModel for RotorTdb {
         if *p != params_from(vars)? {
             return Err("the plant's parameters differ from the parameter variables".into());
         }
+        if !self.plant.settings_are_consistent() {
+            return Err("the plant's derived constants do not follow from its parameters".into());
+        }
         Ok(())
     }
 

@@ -283,6 +283,13 @@ impl Plant {
         &self.settings.params
     }
 
+    /// Whether the fixed settings — the parameters and everything derived from them — are
+    /// valid and exactly what [`Plant::new`] derives from the parameters. A plant restored from
+    /// altered bytes can fail this; stepping it could then panic or never finish.
+    pub fn settings_are_consistent(&self) -> bool {
+        Plant::new(self.settings.params.clone()).is_ok_and(|fresh| fresh.settings == self.settings)
+    }
+
     /// Current time \[s\].
     pub fn time(&self) -> f64 {
         self.state.t

@@ -116,7 +116,7 @@ impl FmuModel for RotorTdb {
         // (The span is measured from the plant's own clock, which a restored state sets.)
         let span = time + step - self.start_time - self.plant.time();
         let needed = span / vars.max_step;
-        if !(needed <= f64::from(vars.max_steps)) {
+        if needed.is_nan() || needed > f64::from(vars.max_steps) {
             return Ok(StepOutcome::Terminate(format!(
                 "communicationStepSize = {step:e} s needs at least {needed:e} integrator steps of \
                  max_step = {:e} s, more than max_steps = {}",

@@ -133,6 +133,7 @@ impl TruthWindow {
         s
     }
 
+    #[cfg(test)]
     pub fn classify(&self) -> OrbitClass {
         self.classify_stats(&self.stats())
     }

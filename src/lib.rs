@@ -141,8 +141,8 @@ impl OrbitIdentifier {
     /// Refuses a communication step that would push more than [`MAX_SAMPLES_PER_STEP`]
     /// samples: without it, an enormous step (say 1e300 s) would loop for ever.
     fn check_step_length(&self, time: f64, step: f64) -> Result<(), String> {
-        let due = ((time + step - self.start_time) * self.sample_rate).ceil()
-            - self.next_sample as f64;
+        let due =
+            ((time + step - self.start_time) * self.sample_rate).ceil() - self.next_sample as f64;
         if due <= MAX_SAMPLES_PER_STEP {
             Ok(())
         } else {

@@ -9,7 +9,9 @@ use core::fmt;
 use serde::{Deserialize, Serialize};
 
 /// One of the orbit responses of a rotor during a touchdown, or none.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize, Deserialize,
+)]
 #[repr(i32)]
 pub enum OrbitClass {
     /// The rotor is not on the touchdown bearing (levitated, or still falling).

@@ -1,68 +1,10 @@
 //! The export layer through its C API, with a tiny model: y = ∫ gain·u dt.
 
 use fmu_export::harness::{Fmu, FmuState, InstantiateArgs, free_null, null_component_calls};
-use fmu_export::{Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
-use serde::{Deserialize, Serialize};
 
-#[allow(dead_code, clippy::all)]
-mod generated {
-    include!(concat!(env!("OUT_DIR"), "/test_model.rs"));
-}
-use generated::{GUID, MODEL_INFO, Variables, vr};
-
-#[derive(Clone, Serialize, Deserialize)]
-struct Integrator {
-    y: f64,
-    steps: i32,
-}
-
-impl FmuModel for Integrator {
-    type Vars = Variables;
-    fn info() -> &'static ModelInfo {
-        &MODEL_INFO
-    }
-    fn initialize(vars: &mut Variables, _env: &Environment) -> Result<Self, String> {
-        if vars.limit <= 0.0 {
-            return Err(format!("limit = {}, expected > 0 m", vars.limit));
-        }
-        vars.y = 0.0;
-        vars.steps = 0;
-        vars.positive = false;
-        Ok(Integrator { y: 0.0, steps: 0 })
-    }
-    fn do_step(
-        &mut self,
-        vars: &mut Variables,
-        time: f64,
-        step: f64,
-        log: &mut dyn EventLog,
-    ) -> Result<StepOutcome, String> {
-        if vars.panic_at >= 0.0 && time >= vars.panic_at {
-            panic!("test panic at t = {time}");
-        }
-        if vars.fail_at >= 0.0 && time >= vars.fail_at {
-            return Err(format!("test failure at t = {time}"));
-        }
-        let was_positive = self.y > 0.0;
-        self.y += vars.gain * vars.u * step;
-        self.steps += 1;
-        if log.enabled() && was_positive != (self.y > 0.0) {
-            log.event(format_args!("y changed sign at t = {}", time + step));
-        }
-        vars.y = self.y;
-        vars.steps = self.steps;
-        vars.positive = self.y > 0.0;
-        if self.y.abs() > vars.limit {
-            return Ok(StepOutcome::Terminate(format!(
-                "|y| = {} exceeds the limit",
-                self.y
-            )));
-        }
-        Ok(StepOutcome::Completed)
-    }
-}
-
-fmu_export::export_fmu!(Integrator);
+mod common;
+#[allow(unused_imports)]
+use common::{GUID, Integrator, MODEL_INFO, Variables, fmi2, vr};
 
 const OK: i32 = 0;
 const DISCARD: i32 = 2;

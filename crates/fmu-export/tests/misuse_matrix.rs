@@ -22,67 +22,11 @@ use std::sync::Mutex;
 
 use fmu_export::export::Component;
 use fmu_export::types::*;
-use fmu_export::{Api, Environment, EventLog, FmuModel, ModelInfo, State, StepOutcome};
-use serde::{Deserialize, Serialize};
+use fmu_export::{Api, State};
 
-#[allow(dead_code, clippy::all)]
-mod generated {
-    include!(concat!(env!("OUT_DIR"), "/test_model.rs"));
-}
-use generated::{GUID, MODEL_INFO, Variables, vr};
-
-/// y = ∫ gain·u dt, with switches to fail, panic or ask to terminate.
-#[derive(Clone, Serialize, Deserialize)]
-struct Integrator {
-    y: f64,
-    steps: i32,
-}
-
-impl FmuModel for Integrator {
-    type Vars = Variables;
-    fn info() -> &'static ModelInfo {
-        &MODEL_INFO
-    }
-    fn initialize(vars: &mut Variables, _env: &Environment) -> Result<Self, String> {
-        if vars.limit <= 0.0 {
-            return Err(format!(
-                "parameter `limit` = {}, expected > 0 m",
-                vars.limit
-            ));
-        }
-        vars.y = 0.0;
-        vars.steps = 0;
-        Ok(Integrator { y: 0.0, steps: 0 })
-    }
-    fn do_step(
-        &mut self,
-        vars: &mut Variables,
-        time: f64,
-        step: f64,
-        _log: &mut dyn EventLog,
-    ) -> Result<StepOutcome, String> {
-        if vars.panic_at >= 0.0 && time >= vars.panic_at {
-            panic!("matrix panic at t = {time}");
-        }
-        if vars.fail_at >= 0.0 && time >= vars.fail_at {
-            return Err(format!("matrix failure at t = {time}"));
-        }
-        self.y += vars.gain * vars.u * step;
-        self.steps += 1;
-        vars.y = self.y;
-        vars.steps = self.steps;
-        vars.positive = self.y > 0.0;
-        if self.y.abs() > vars.limit {
-            return Ok(StepOutcome::Terminate(format!(
-                "|y| = {} over the limit",
-                self.y
-            )));
-        }
-        Ok(StepOutcome::Completed)
-    }
-}
-
-fmu_export::export_fmu!(Integrator);
+mod common;
+#[allow(unused_imports)]
+use common::{GUID, Integrator, MODEL_INFO, Variables, fmi2, vr};
 
 const OK: i32 = 0;
 const DISCARD: i32 = 2;

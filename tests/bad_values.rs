@@ -8,6 +8,7 @@
 use std::time::{Duration, Instant};
 
 use fmu_export::harness::Fmu;
+use fmu_export::harness::checks::{self, set, shown};
 use fmu_export::{Causality, VarType, VariableInfo};
 use orbit_identifier::fmi2::API;
 use orbit_identifier::model_description::{GUID, MODEL_INFO, vr};
@@ -19,103 +20,21 @@ fn instance() -> Fmu {
     Fmu::instantiate(API, "bad", GUID).expect("instantiates")
 }
 
-fn settable() -> impl Iterator<Item = &'static VariableInfo> {
-    MODEL_INFO
-        .variables
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
-}
-
-/// The text the export layer shows a Real value with.
-fn shown(x: f64) -> String {
-    format!("{x:e}")
-}
-
-fn set(f: &Fmu, v: &VariableInfo, x: f64) -> i32 {
-    match v.var_type {
-        VarType::Real => f.set_real(&[v.value_reference], &[x]),
-        VarType::Integer => f.set_integer(&[v.value_reference], &[x as i32]),
-        VarType::Boolean => f.set_boolean(&[v.value_reference], &[x != 0.0]),
-        VarType::String => unreachable!("no String variables"),
-    }
-}
-
-fn assert_names(f: &Fmu, name: &str, value: &str) {
-    let m = f.last_message().unwrap_or_default();
-    assert!(
-        m.contains(&format!("`{name}`")) && m.contains(value),
-        "message should name `{name}` and {value}: {m}"
-    );
-}
-
 #[test]
 fn non_finite_reals_are_refused_at_set_in_every_settable_state() {
-    let mut checked = 0;
-    for v in settable().filter(|v| v.var_type == VarType::Real) {
-        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            let f = instance();
-            assert_eq!(set(&f, v, x), ERROR, "{} = {x}", v.name);
-            assert_names(&f, v.name, &shown(x));
-            assert_eq!(f.setup_experiment(None, 0.0, None), OK);
-            assert_eq!(f.enter_initialization_mode(), OK);
-            assert_eq!(
-                set(&f, v, x),
-                ERROR,
-                "{} = {x} in InitializationMode",
-                v.name
-            );
-            assert_eq!(f.exit_initialization_mode(), OK, "{:?}", f.last_message());
-            if v.causality == Causality::Input {
-                assert_eq!(set(&f, v, x), ERROR, "{} = {x} in StepComplete", v.name);
-                assert_names(&f, v.name, &shown(x));
-            }
-            // Nothing was taken: the instance steps on.
-            assert_eq!(f.do_step(0.0, 1e-3), OK);
-            checked += 1;
-        }
-    }
+    let checked = checks::non_finite_reals_are_refused(API, GUID, &MODEL_INFO, 1e-3);
     let reals = settable().filter(|v| v.var_type == VarType::Real).count();
     assert_eq!(checked, 3 * reals);
 }
 
 #[test]
 fn values_outside_the_xml_range_are_refused_at_set_with_name_and_value() {
-    let mut checked = 0;
-    for v in settable() {
-        let mut bad = Vec::new();
-        if let Some(min) = v.min {
-            bad.push(if min > 0.0 { min / 2.0 } else { min - 1.0 });
-            bad.push(-1e308);
-        }
-        if let Some(max) = v.max {
-            bad.push(if max > 0.0 { max * 2.0 } else { max + 1.0 });
-            bad.push(1e308);
-        }
-        for x in bad {
-            let f = instance();
-            let (status, text) = match v.var_type {
-                VarType::Integer => {
-                    let i = x.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32;
-                    if v.min.is_some_and(|m| f64::from(i) >= m)
-                        && v.max.is_some_and(|m| f64::from(i) <= m)
-                    {
-                        continue; // saturated into the range
-                    }
-                    (f.set_integer(&[v.value_reference], &[i]), i.to_string())
-                }
-                _ => (set(&f, v, x), shown(x)),
-            };
-            assert_eq!(status, ERROR, "{} = {text}", v.name);
-            assert_names(&f, v.name, &text);
-            assert!(
-                f.last_message().unwrap().contains("expected at"),
-                "{:?}",
-                f.last_message()
-            );
-            checked += 1;
-        }
-    }
+    let checked = checks::out_of_range_values_are_refused(API, GUID, &MODEL_INFO);
     assert!(checked > 40, "{checked}");
+}
+
+fn settable() -> impl Iterator<Item = &'static VariableInfo> {
+    checks::settable(&MODEL_INFO)
 }
 
 /// Every parameter at each end of its XML range: accepted, or refused at

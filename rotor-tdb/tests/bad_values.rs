@@ -8,6 +8,7 @@
 use std::time::{Duration, Instant};
 
 use fmu_export::harness::Fmu;
+use fmu_export::harness::checks::{self, assert_names, set, shown};
 use fmu_export::{Causality, VarType, VariableInfo};
 use rotor_tdb::fmi2::API;
 use rotor_tdb::model_description::{GUID, MODEL_INFO, vr};
@@ -21,35 +22,11 @@ fn instance() -> Fmu {
 }
 
 fn settable() -> impl Iterator<Item = &'static VariableInfo> {
-    MODEL_INFO
-        .variables
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
-}
-
-fn shown(x: f64) -> String {
-    format!("{x:e}")
-}
-
-fn set(f: &Fmu, v: &VariableInfo, x: f64) -> i32 {
-    match v.var_type {
-        VarType::Real => f.set_real(&[v.value_reference], &[x]),
-        VarType::Integer => f.set_integer(&[v.value_reference], &[x as i32]),
-        VarType::Boolean => f.set_boolean(&[v.value_reference], &[x != 0.0]),
-        VarType::String => unreachable!("no String variables"),
-    }
+    checks::settable(&MODEL_INFO)
 }
 
 fn message(f: &Fmu) -> String {
     f.last_message().unwrap_or_default()
-}
-
-fn assert_names(f: &Fmu, name: &str, value: &str) {
-    let m = message(f);
-    assert!(
-        m.contains(&format!("`{name}`")) && m.contains(value),
-        "message should name `{name}` and {value}: {m}"
-    );
 }
 
 /// Initialised with the given Real parameters, ready to step.
@@ -69,65 +46,14 @@ fn plant(stop: Option<f64>, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> Fmu {
 
 #[test]
 fn non_finite_reals_are_refused_at_set_in_every_settable_state() {
-    let mut checked = 0;
-    for v in settable().filter(|v| v.var_type == VarType::Real) {
-        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            let f = instance();
-            assert_eq!(set(&f, v, x), ERROR, "{} = {x}", v.name);
-            assert_names(&f, v.name, &shown(x));
-            assert_eq!(f.setup_experiment(None, 0.0, None), OK);
-            assert_eq!(f.enter_initialization_mode(), OK);
-            assert_eq!(
-                set(&f, v, x),
-                ERROR,
-                "{} = {x} in InitializationMode",
-                v.name
-            );
-            assert_eq!(f.exit_initialization_mode(), OK, "{}", message(&f));
-            if v.causality == Causality::Input {
-                assert_eq!(set(&f, v, x), ERROR, "{} = {x} in StepComplete", v.name);
-                assert_names(&f, v.name, &shown(x));
-            }
-            assert_eq!(f.do_step(0.0, 1e-4), OK, "nothing was taken");
-            checked += 1;
-        }
-    }
+    let checked = checks::non_finite_reals_are_refused(API, GUID, &MODEL_INFO, 1e-4);
     let reals = settable().filter(|v| v.var_type == VarType::Real).count();
     assert_eq!(checked, 3 * reals);
 }
 
 #[test]
 fn values_outside_the_xml_range_are_refused_at_set_with_name_and_value() {
-    let mut checked = 0;
-    for v in settable() {
-        let mut bad = Vec::new();
-        if let Some(min) = v.min {
-            bad.push(if min > 0.0 { min / 2.0 } else { min - 1.0 });
-            bad.push(-1e308);
-        }
-        if let Some(max) = v.max {
-            bad.push(if max > 0.0 { max * 2.0 } else { max + 1.0 });
-            bad.push(1e308);
-        }
-        for x in bad {
-            let f = instance();
-            let (status, text) = match v.var_type {
-                VarType::Integer => {
-                    let i = x.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32;
-                    if v.min.is_none_or(|m| f64::from(i) >= m)
-                        && v.max.is_none_or(|m| f64::from(i) <= m)
-                    {
-                        continue; // saturated into the range
-                    }
-                    (f.set_integer(&[v.value_reference], &[i]), i.to_string())
-                }
-                _ => (set(&f, v, x), shown(x)),
-            };
-            assert_eq!(status, ERROR, "{} = {text}", v.name);
-            assert_names(&f, v.name, &text);
-            checked += 1;
-        }
-    }
+    let checked = checks::out_of_range_values_are_refused(API, GUID, &MODEL_INFO);
     assert!(checked > 100, "{checked}");
 }
 

@@ -615,3 +615,125 @@ pub fn free_null(api: &Api) {
     // SAFETY: NULL must be refused without being dereferenced.
     unsafe { (api.free_instance)(core::ptr::null_mut()) }
 }
+
+/// Checks every FMU's variable table calls for, written once for all of them.
+pub mod checks {
+    use super::Fmu;
+    use crate::{Api, Causality, ModelInfo, VarType, VariableInfo};
+
+    const OK: i32 = 0;
+    const ERROR: i32 = 3;
+
+    /// The inputs and parameters: the variables `fmi2Set*` may write.
+    pub fn settable(info: &'static ModelInfo) -> impl Iterator<Item = &'static VariableInfo> {
+        info.variables
+            .iter()
+            .filter(|v| matches!(v.causality, Causality::Input | Causality::Parameter))
+    }
+
+    /// The text the export layer shows a Real value with.
+    pub fn shown(x: f64) -> String {
+        format!("{x:e}")
+    }
+
+    /// Sets `x` into `v` as its type (Integer truncated, Boolean `x != 0`).
+    pub fn set(f: &Fmu, v: &VariableInfo, x: f64) -> i32 {
+        match v.var_type {
+            VarType::Real => f.set_real(&[v.value_reference], &[x]),
+            VarType::Integer => f.set_integer(&[v.value_reference], &[x as i32]),
+            VarType::Boolean => f.set_boolean(&[v.value_reference], &[x != 0.0]),
+            VarType::String => unreachable!("no String variables"),
+        }
+    }
+
+    /// The last message names the variable (in backquotes) and contains `value`.
+    pub fn assert_names(f: &Fmu, name: &str, value: &str) {
+        let m = f.last_message().unwrap_or_default();
+        assert!(
+            m.contains(&format!("`{name}`")) && m.contains(value),
+            "message should name `{name}` and {value}: {m}"
+        );
+    }
+
+    /// NaN and ±Inf for every settable Real are refused at `fmi2SetReal` in Instantiated,
+    /// InitializationMode and (inputs) StepComplete, naming the variable and the value; the
+    /// instance still initialises and takes a step of `step` seconds. Returns the number of
+    /// (variable, value) pairs checked.
+    pub fn non_finite_reals_are_refused(
+        api: Api,
+        guid: &str,
+        info: &'static ModelInfo,
+        step: f64,
+    ) -> usize {
+        let mut checked = 0;
+        for v in settable(info).filter(|v| v.var_type == VarType::Real) {
+            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let f = Fmu::instantiate(api, "bad", guid).expect("instantiates");
+                assert_eq!(set(&f, v, x), ERROR, "{} = {x}", v.name);
+                assert_names(&f, v.name, &shown(x));
+                assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+                assert_eq!(f.enter_initialization_mode(), OK);
+                assert_eq!(
+                    set(&f, v, x),
+                    ERROR,
+                    "{} = {x} in InitializationMode",
+                    v.name
+                );
+                assert_eq!(f.exit_initialization_mode(), OK, "{:?}", f.last_message());
+                if v.causality == Causality::Input {
+                    assert_eq!(set(&f, v, x), ERROR, "{} = {x} in StepComplete", v.name);
+                    assert_names(&f, v.name, &shown(x));
+                }
+                assert_eq!(f.do_step(0.0, step), OK, "nothing was taken");
+                checked += 1;
+            }
+        }
+        checked
+    }
+
+    /// Values beyond the XML's `min`/`max` (just beyond, and ±1e308) of every settable Real and
+    /// Integer are refused at `fmi2Set*`, naming the variable and the value and saying what was
+    /// expected. Returns the number of values checked.
+    pub fn out_of_range_values_are_refused(
+        api: Api,
+        guid: &str,
+        info: &'static ModelInfo,
+    ) -> usize {
+        let mut checked = 0;
+        for v in settable(info) {
+            let mut bad = Vec::new();
+            if let Some(min) = v.min {
+                bad.push(if min > 0.0 { min / 2.0 } else { min - 1.0 });
+                bad.push(-1e308);
+            }
+            if let Some(max) = v.max {
+                bad.push(if max > 0.0 { max * 2.0 } else { max + 1.0 });
+                bad.push(1e308);
+            }
+            for x in bad {
+                let f = Fmu::instantiate(api, "bad", guid).expect("instantiates");
+                let (status, text) = match v.var_type {
+                    VarType::Integer => {
+                        let i = x.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32;
+                        if v.min.is_none_or(|m| f64::from(i) >= m)
+                            && v.max.is_none_or(|m| f64::from(i) <= m)
+                        {
+                            continue; // saturated into the range
+                        }
+                        (f.set_integer(&[v.value_reference], &[i]), i.to_string())
+                    }
+                    _ => (set(&f, v, x), shown(x)),
+                };
+                assert_eq!(status, ERROR, "{} = {text}", v.name);
+                assert_names(&f, v.name, &text);
+                assert!(
+                    f.last_message().unwrap_or_default().contains("expected at"),
+                    "{:?}",
+                    f.last_message()
+                );
+                checked += 1;
+            }
+        }
+        checked
+    }
+}

@@ -55,13 +55,13 @@
       <Real start="0" unit="N"/></ScalarVariable>
     <!-- 2 --><ScalarVariable name="amb_force_y" valueReference="1" causality="input" variability="continuous" description="Vertical force (up) of the magnetic bearing on the rotor; 0 when the AMB has failed">
       <Real start="0" unit="N"/></ScalarVariable>
-    <!-- 3 --><ScalarVariable name="x" valueReference="100" causality="output" variability="continuous" description="Horizontal displacement the sensor reads: rotor centre relative to the nominal TDB centre, plus the optional Gaussian sensor noise">
+    <!-- 3 --><ScalarVariable name="x" valueReference="100" causality="output" variability="continuous" description="Horizontal displacement the sensor reads: sensor_offset_x + sensor_gain_x (x_true + runout_x) + the optional Gaussian sensor noise; x_true at the default sensor parameters without noise">
       <Real unit="m"/></ScalarVariable>
-    <!-- 4 --><ScalarVariable name="y" valueReference="101" causality="output" variability="continuous" description="Vertical displacement (up) the sensor reads, as x">
+    <!-- 4 --><ScalarVariable name="y" valueReference="101" causality="output" variability="continuous" description="Vertical displacement (up) the sensor reads: sensor_offset_y + sensor_gain_y (y_true + runout_y) + noise, as x">
       <Real unit="m"/></ScalarVariable>
-    <!-- 5 --><ScalarVariable name="x_true" valueReference="102" causality="output" variability="continuous" description="Noise-free horizontal displacement of the rotor centre">
+    <!-- 5 --><ScalarVariable name="x_true" valueReference="102" causality="output" variability="continuous" description="True horizontal displacement of the rotor centre relative to the nominal TDB centre (no noise, offset, gain or runout)">
       <Real unit="m"/></ScalarVariable>
-    <!-- 6 --><ScalarVariable name="y_true" valueReference="103" causality="output" variability="continuous" description="Noise-free vertical displacement of the rotor centre">
+    <!-- 6 --><ScalarVariable name="y_true" valueReference="103" causality="output" variability="continuous" description="True vertical displacement (up) of the rotor centre, as x_true">
       <Real unit="m"/></ScalarVariable>
     <!-- 7 --><ScalarVariable name="vx" valueReference="104" causality="output" variability="continuous" description="Horizontal velocity of the rotor centre">
       <Real unit="m/s"/></ScalarVariable>
@@ -85,7 +85,7 @@
       <Real unit="K"/></ScalarVariable>
     <!-- 17 --><ScalarVariable name="rotor_temperature" valueReference="114" causality="output" variability="continuous" description="Temperature of the rotor sleeve">
       <Real unit="K"/></ScalarVariable>
-    <!-- 18 --><ScalarVariable name="effective_clearance" valueReference="115" causality="output" variability="continuous" description="Radial clearance after thermal growth">
+    <!-- 18 --><ScalarVariable name="effective_clearance" valueReference="115" causality="output" variability="continuous" description="Radial clearance of the worn bore (clearance + clearance_wear) after thermal growth">
       <Real unit="m"/></ScalarVariable>
     <!-- 19 --><ScalarVariable name="in_contact" valueReference="116" causality="output" variability="discrete" description="Whether the journal touches the inner race">
       <Boolean/></ScalarVariable>
@@ -111,7 +111,7 @@
       <Real start="0.02" min="0" max="1e4" unit="kg.m2"/></ScalarVariable>
     <!-- 30 --><ScalarVariable name="journal_radius" valueReference="1002" causality="parameter" variability="fixed" description="Journal (rotor sleeve) radius r at the TDB.">
       <Real start="0.025" min="1e-3" max="1" unit="m"/></ScalarVariable>
-    <!-- 31 --><ScalarVariable name="clearance" valueReference="1003" causality="parameter" variability="fixed" description="Radial clearance c between journal and TDB inner race bore at ambient temperature. The OrbitIdentifier has its own clearance parameter.">
+    <!-- 31 --><ScalarVariable name="clearance" valueReference="1003" causality="parameter" variability="fixed" description="Nominal radial clearance c between journal and TDB inner race bore at ambient temperature; the worn bore has clearance + clearance_wear. The OrbitIdentifier has its own clearance parameter.">
       <Real start="0.00025" min="1e-5" max="5e-3" unit="m"/></ScalarVariable>
     <!-- 32 --><ScalarVariable name="unbalance" valueReference="1004" causality="parameter" variability="fixed" description="Mass unbalance eccentricity e (centre of mass from geometric centre).">
       <Real start="1e-06" min="0" max="1e-3" unit="m"/></ScalarVariable>
@@ -125,7 +125,7 @@
       <Real start="1e-05" min="0" max="10" unit="N.m.s"/></ScalarVariable>
     <!-- 37 --><ScalarVariable name="initial_rotor_angle" valueReference="1009" causality="parameter" variability="fixed" description="Rotor angle θ_r at t = 0 (direction of the unbalance from +x).">
       <Real start="0.0" min="-1e3" max="1e3" unit="rad"/></ScalarVariable>
-    <!-- 38 --><ScalarVariable name="initial_x" valueReference="1010" causality="parameter" variability="fixed" description="Rotor centre x at t = 0, relative to the TDB centre, |(x, y)| less than clearance.">
+    <!-- 38 --><ScalarVariable name="initial_x" valueReference="1010" causality="parameter" variability="fixed" description="Rotor centre x at t = 0, relative to the TDB centre, |(x, y)| less than clearance + clearance_wear.">
       <Real start="0.0" unit="m"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="initial_y" valueReference="1011" causality="parameter" variability="fixed" description="Rotor centre y (vertical, up) at t = 0.">
       <Real start="0.0" unit="m"/></ScalarVariable>
@@ -219,6 +219,20 @@
       <Real start="0.0" min="0" max="1e-2" unit="m"/></ScalarVariable>
     <!-- 84 --><ScalarVariable name="noise_seed" valueReference="1056" causality="parameter" variability="fixed" description="Seed of the deterministic noise generator; same seed, same noise.">
       <Integer start="1"/></ScalarVariable>
+    <!-- 85 --><ScalarVariable name="clearance_wear" valueReference="1057" causality="parameter" variability="fixed" description="Wear of the TDB, added to the radial clearance: the bore the rotor meets (contact, effective_clearance, orbit_truth, the initial-position check) has radial clearance clearance + clearance_wear, while clearance stays the nominal value to give the OrbitIdentifier.">
+      <Real start="0.0" min="0" max="1e-3" unit="m"/></ScalarVariable>
+    <!-- 86 --><ScalarVariable name="sensor_offset_x" valueReference="1058" causality="parameter" variability="fixed" description="Zero offset of the x displacement sensor (the sensors are zeroed on the AMB's magnetic centre, not the TDB centre): x = sensor_offset_x + sensor_gain_x (x_true + runout_x) + noise_x.">
+      <Real start="0.0" min="-5e-3" max="5e-3" unit="m"/></ScalarVariable>
+    <!-- 87 --><ScalarVariable name="sensor_offset_y" valueReference="1059" causality="parameter" variability="fixed" description="Zero offset of the y displacement sensor, as sensor_offset_x.">
+      <Real start="0.0" min="-5e-3" max="5e-3" unit="m"/></ScalarVariable>
+    <!-- 88 --><ScalarVariable name="sensor_gain_x" valueReference="1060" causality="parameter" variability="fixed" description="Sensitivity of the x displacement sensor; 1 reads true metres.">
+      <Real start="1.0" min="0.5" max="2" unit="1"/></ScalarVariable>
+    <!-- 89 --><ScalarVariable name="sensor_gain_y" valueReference="1061" causality="parameter" variability="fixed" description="Sensitivity of the y displacement sensor; 1 reads true metres.">
+      <Real start="1.0" min="0.5" max="2" unit="1"/></ScalarVariable>
+    <!-- 90 --><ScalarVariable name="sensor_runout" valueReference="1062" causality="parameter" variability="fixed" description="Runout (electrical and mechanical) of the sensor target: a line at the spin frequency turning with the rotor, runout vector sensor_runout (cos(θ_r + sensor_runout_phase), sin(θ_r + sensor_runout_phase)) added to the true displacement before the gain.">
+      <Real start="0.0" min="0" max="1e-3" unit="m"/></ScalarVariable>
+    <!-- 91 --><ScalarVariable name="sensor_runout_phase" valueReference="1063" causality="parameter" variability="fixed" description="Phase of the sensor runout relative to the rotor angle θ_r.">
+      <Real start="0.0" min="-1e3" max="1e3" unit="rad"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

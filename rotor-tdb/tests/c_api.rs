@@ -106,6 +106,59 @@ fn sensor_noise_is_deterministic_by_seed() {
     assert!((std / 1e-6 - 1.0).abs() < 0.25, "noise std {std}");
 }
 
+/// The sensor parameters change x and y only, by the documented formula; the wear widens the
+/// bore while `clearance` keeps its nominal value.
+#[test]
+fn sensor_imperfections_and_wear_through_the_c_api() {
+    let physics = [
+        vr::X_TRUE,
+        vr::Y_TRUE,
+        vr::ROTOR_ANGLE,
+        vr::CONTACT_FORCE,
+        vr::EFFECTIVE_CLEARANCE,
+        vr::TDB_TEMPERATURE,
+    ];
+    let (off_x, off_y, gain_x, gain_y, runout, phase) = (1e-4, -5e-5, 1.2, 0.8, 3e-5, 2.0);
+    let plain = instance();
+    assert_eq!(plain.initialize(0.0, None, &[]), OK);
+    let imperfect = instance();
+    assert_eq!(
+        imperfect.initialize(
+            0.0,
+            None,
+            &[
+                (vr::SENSOR_OFFSET_X, off_x),
+                (vr::SENSOR_OFFSET_Y, off_y),
+                (vr::SENSOR_GAIN_X, gain_x),
+                (vr::SENSOR_GAIN_Y, gain_y),
+                (vr::SENSOR_RUNOUT, runout),
+                (vr::SENSOR_RUNOUT_PHASE, phase),
+            ]
+        ),
+        OK
+    );
+    for k in 0..1000 {
+        let a = imperfect.get_real(&physics).unwrap();
+        assert_eq!(a, plain.get_real(&physics).unwrap(), "step {k}");
+        let xy = imperfect.get_real(&[vr::X, vr::Y]).unwrap();
+        let (s, c) = (a[2] + phase).sin_cos();
+        assert_eq!(xy[0], off_x + gain_x * (a[0] + runout * c), "step {k}");
+        assert_eq!(xy[1], off_y + gain_y * (a[1] + runout * s), "step {k}");
+        assert_eq!(imperfect.do_step(k as f64 * H, H), OK);
+        assert_eq!(plain.do_step(k as f64 * H, H), OK);
+    }
+    let worn = instance();
+    assert_eq!(
+        worn.initialize(0.0, None, &[(vr::CLEARANCE_WEAR, 5e-5)]),
+        OK
+    );
+    assert_eq!(
+        worn.get_real(&[vr::CLEARANCE, vr::EFFECTIVE_CLEARANCE])
+            .unwrap(),
+        vec![2.5e-4, 2.5e-4 + 5e-5]
+    );
+}
+
 #[test]
 fn invalid_parameters_name_the_variable() {
     let f = instance();

@@ -56,7 +56,8 @@
 //! race drag loss into the race node, `(1 − β) P_f` into the rotor sleeve node, both lose heat
 //! to ambient/housing through the conductances. Clearance:
 //! `c_eff = c − α_r r (T_r − T_amb) − α_i w_i (T_i − T_amb)` when `thermal_growth`, never
-//! below `MIN_CLEARANCE_FRACTION · c`.
+//! below `MIN_CLEARANCE_FRACTION · c`, where `c = clearance + clearance_wear` is the radial
+//! clearance of the worn bore (the parameter `clearance` is the nominal, unworn value).
 
 use nalgebra::{Matrix3, SVector, Vector3};
 
@@ -132,6 +133,7 @@ pub(crate) struct Model {
     pub m: f64,
     pub jc: f64,
     pub r: f64,
+    /// Radial clearance of the worn bore at ambient temperature, `clearance + clearance_wear`.
     pub c: f64,
     pub e: f64,
     pub g: f64,
@@ -237,7 +239,10 @@ impl Model {
             m: p.rotor_mass,
             jc: p.rotor_polar_inertia,
             r: p.journal_radius,
-            c: p.clearance,
+            // The one place the wear enters: everything the model derives from `c` (contact,
+            // thermal effective clearance, race radius, the clamp on thermal shrinkage, the
+            // step limits) uses the worn bore; `p.clearance` stays the nominal value.
+            c: p.worn_clearance(),
             e: p.unbalance,
             g: p.gravity,
             constant_speed: p.constant_speed,

@@ -29,8 +29,15 @@ pub struct PlantParams {
     /// Journal (rotor sleeve) radius `r` at the TDB \[m\], range [1e-3, 1]. Default 0.025.
     pub journal_radius: f64,
     /// Radial clearance `c` between journal and TDB inner race bore at ambient temperature
-    /// \[m\], range [1e-5, 5e-3]. Default 2.5e-4. The OrbitIdentifier gets its own copy.
+    /// \[m\], range [1e-5, 5e-3]. Default 2.5e-4. This is the nominal (datasheet) value, the
+    /// one the OrbitIdentifier is given as its own copy; the bore the rotor meets is
+    /// `clearance + clearance_wear`.
     pub clearance: f64,
+    /// Wear of the TDB, added to the radial clearance \[m\], range [0, 1e-3]. Default 0.
+    /// The contact, the thermal effective clearance (and its `effective_clearance` output),
+    /// the orbit truth and the initial-position check all use the worn radial clearance
+    /// `clearance + clearance_wear`; `clearance` stays the nominal value.
+    pub clearance_wear: f64,
     /// Mass unbalance eccentricity `e` (centre of mass from geometric centre) \[m\],
     /// range [0, 1e-3]. Default 1e-6 (balance grade ≈ G1 at 200 Hz: a precision-balanced
     /// laboratory rotor).
@@ -49,7 +56,8 @@ pub struct PlantParams {
     /// Rotor angle θ_r at t = 0 (direction of the unbalance from +x) \[rad\], range [−1e3, 1e3].
     /// Default 0.
     pub initial_rotor_angle: f64,
-    /// Rotor centre x at t = 0, relative to the TDB centre \[m\], |(x, y)| < clearance.
+    /// Rotor centre x at t = 0, relative to the TDB centre \[m\],
+    /// |(x, y)| < clearance + clearance_wear.
     /// Default 0 (centred by the AMB just before it fails).
     pub initial_x: f64,
     /// Rotor centre y (vertical, up) at t = 0 \[m\]. Default 0.
@@ -194,6 +202,28 @@ pub struct PlantParams {
     /// Seed of the deterministic noise generator; same seed, same noise. Any value.
     /// Default 1.
     pub noise_seed: i32,
+    /// Zero offset of the x displacement sensor \[m\], range [−5e-3, 5e-3]. Default 0. The
+    /// sensors are zeroed on the AMB's magnetic centre, which need not be the TDB centre.
+    ///
+    /// The sensors read `x = sensor_offset_x + sensor_gain_x · (x_true + runout_x) + noise_x`
+    /// (y alike), with the runout vector
+    /// `sensor_runout · (cos(θ_r + sensor_runout_phase), sin(θ_r + sensor_runout_phase))`
+    /// and the noise of `sensor_noise_std` added last. None of the sensor parameters changes
+    /// the physics, `x_true`, `y_true` or the orbit truth.
+    pub sensor_offset_x: f64,
+    /// Zero offset of the y displacement sensor \[m\], range [−5e-3, 5e-3]. Default 0.
+    pub sensor_offset_y: f64,
+    /// Sensitivity of the x displacement sensor \[-\], range [0.5, 2]. Default 1.
+    pub sensor_gain_x: f64,
+    /// Sensitivity of the y displacement sensor \[-\], range [0.5, 2]. Default 1.
+    pub sensor_gain_y: f64,
+    /// Amplitude of the runout of the sensor target (electrical and mechanical) \[m\], range
+    /// [0, 1e-3]: a line at the spin frequency that turns with the rotor angle θ_r (so it
+    /// follows the coast-down). Default 0.
+    pub sensor_runout: f64,
+    /// Phase of the runout relative to the rotor angle θ_r \[rad\], range [−1e3, 1e3].
+    /// Default 0.
+    pub sensor_runout_phase: f64,
 }
 
 impl Default for PlantParams {
@@ -203,6 +233,7 @@ impl Default for PlantParams {
             rotor_polar_inertia: 0.02,
             journal_radius: 0.025,
             clearance: 2.5e-4,
+            clearance_wear: 0.0,
             unbalance: 1e-6,
             gravity: 9.81,
             initial_speed: 2.0 * core::f64::consts::PI * 200.0,
@@ -256,6 +287,12 @@ impl Default for PlantParams {
             truth_whirl_turns: 1.0,
             sensor_noise_std: 0.0,
             noise_seed: 1,
+            sensor_offset_x: 0.0,
+            sensor_offset_y: 0.0,
+            sensor_gain_x: 1.0,
+            sensor_gain_y: 1.0,
+            sensor_runout: 0.0,
+            sensor_runout_phase: 0.0,
         }
     }
 }
@@ -321,6 +358,7 @@ impl PlantParams {
         )?;
         check("journal_radius", p.journal_radius, 1e-3, 1.0, false, "m")?;
         check("clearance", p.clearance, 1e-5, 5e-3, false, "m")?;
+        check("clearance_wear", p.clearance_wear, 0.0, 1e-3, false, "m")?;
         check("unbalance", p.unbalance, 0.0, 1e-3, false, "m")?;
         check("gravity", p.gravity, 0.0, 100.0, false, "m/s²")?;
         check("initial_speed", p.initial_speed, 0.0, 1e5, false, "rad/s")?;
@@ -343,13 +381,18 @@ impl PlantParams {
         check("initial_x", p.initial_x, -5e-3, 5e-3, false, "m")?;
         check("initial_y", p.initial_y, -5e-3, 5e-3, false, "m")?;
         let r0 = p.initial_x.hypot(p.initial_y);
-        if r0 >= p.clearance {
+        let bore = p.worn_clearance();
+        if r0 >= bore {
+            let bound = if p.clearance_wear == 0.0 {
+                "clearance"
+            } else {
+                "clearance + clearance_wear"
+            };
             return Err(ParamError {
                 name: "initial_x",
                 value: p.initial_x,
                 expected: format!(
-                    "an initial position inside the clearance: sqrt(initial_x² + initial_y²) = {r0:e} m must be < clearance = {:e} m",
-                    p.clearance
+                    "an initial position inside the clearance: sqrt(initial_x² + initial_y²) = {r0:e} m must be < {bound} = {bore:e} m"
                 ),
             });
         }
@@ -623,7 +666,54 @@ impl PlantParams {
             false,
             "m",
         )?;
+        check(
+            "sensor_offset_x",
+            p.sensor_offset_x,
+            -5e-3,
+            5e-3,
+            false,
+            "m",
+        )?;
+        check(
+            "sensor_offset_y",
+            p.sensor_offset_y,
+            -5e-3,
+            5e-3,
+            false,
+            "m",
+        )?;
+        check(
+            "sensor_gain_x",
+            p.sensor_gain_x,
+            0.5,
+            2.0,
+            false,
+            "(dimensionless)",
+        )?;
+        check(
+            "sensor_gain_y",
+            p.sensor_gain_y,
+            0.5,
+            2.0,
+            false,
+            "(dimensionless)",
+        )?;
+        check("sensor_runout", p.sensor_runout, 0.0, 1e-3, false, "m")?;
+        check(
+            "sensor_runout_phase",
+            p.sensor_runout_phase,
+            -1e3,
+            1e3,
+            false,
+            "rad",
+        )?;
         Ok(())
+    }
+
+    /// The radial clearance of the worn bore the rotor meets, `clearance + clearance_wear`
+    /// \[m\] (at ambient temperature, before thermal growth).
+    pub fn worn_clearance(&self) -> f64 {
+        self.clearance + self.clearance_wear
     }
 }
 
@@ -669,6 +759,73 @@ mod tests {
         };
         let e = p.validate().unwrap_err();
         assert!(e.expected.contains("clearance"), "{e}");
+    }
+
+    #[test]
+    fn sensor_and_wear_ranges_are_checked_by_name() {
+        /// Name, setter, values accepted, values refused.
+        type Case = (
+            &'static str,
+            fn(&mut PlantParams, f64),
+            &'static [f64],
+            &'static [f64],
+        );
+        let cases: [Case; 7] = [
+            (
+                "clearance_wear",
+                |p, v| p.clearance_wear = v,
+                &[0.0, 1e-3],
+                &[-1e-9, 1.1e-3],
+            ),
+            (
+                "sensor_offset_x",
+                |p, v| p.sensor_offset_x = v,
+                &[-5e-3, 5e-3],
+                &[-5.1e-3, 5.1e-3],
+            ),
+            (
+                "sensor_offset_y",
+                |p, v| p.sensor_offset_y = v,
+                &[-5e-3, 5e-3],
+                &[-5.1e-3, 5.1e-3],
+            ),
+            (
+                "sensor_gain_x",
+                |p, v| p.sensor_gain_x = v,
+                &[0.5, 2.0],
+                &[0.0, 0.49, 2.01],
+            ),
+            (
+                "sensor_gain_y",
+                |p, v| p.sensor_gain_y = v,
+                &[0.5, 2.0],
+                &[-1.0, 0.49, 2.01],
+            ),
+            (
+                "sensor_runout",
+                |p, v| p.sensor_runout = v,
+                &[0.0, 1e-3],
+                &[-1e-9, 1.1e-3],
+            ),
+            (
+                "sensor_runout_phase",
+                |p, v| p.sensor_runout_phase = v,
+                &[-1e3, 1e3],
+                &[-1.1e3, 1.1e3],
+            ),
+        ];
+        for (name, set, good, bad) in cases {
+            for &v in good {
+                let mut p = PlantParams::default();
+                set(&mut p, v);
+                p.validate().unwrap_or_else(|e| panic!("{name} = {v}: {e}"));
+            }
+            for &v in bad.iter().chain(&[f64::NAN, f64::INFINITY]) {
+                let mut p = PlantParams::default();
+                set(&mut p, v);
+                assert_eq!(p.validate().unwrap_err().name, name, "{name} = {v}");
+            }
+        }
     }
 
     #[test]

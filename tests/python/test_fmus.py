@@ -179,7 +179,7 @@ def test_scenario_files_are_start_values():
     index = json.loads((SCENARIOS / "index.json").read_text())
     md = read_model_description(str(PLANT))
     params = {v.name for v in md.modelVariables if v.causality == "parameter"}
-    assert len(index["scenarios"]) == 6
+    assert len(index["scenarios"]) == 7
     for e in index["scenarios"]:
         values = json.loads((SCENARIOS / e["file"]).read_text())
         assert set(values) <= params, f"{e['name']}: unknown {set(values) - params}"

@@ -1,9 +1,9 @@
-//! The six reference scenarios, loaded from the JSON files of the repository's
+//! The seven reference scenarios, loaded from the JSON files of the repository's
 //! `scenarios/` folder (compiled in): `index.json` describes them, `<name>.json` holds the
 //! flat parameter object (directly usable as fmpy `start_values`).
 //!
 //! Following the paper's protocol, two scenarios illustrate the method (pendulum vibration
-//! and full rub on the reference machine) and four test its universality on other machines;
+//! and full rub on the reference machine) and five test its universality on other machines;
 //! each response occurs at least twice, and `pendulum_to_full_rub_seizure` changes its
 //! response during the run.
 
@@ -13,7 +13,7 @@ use serde::Deserialize;
 use crate::params::PlantParams;
 
 const INDEX: &str = include_str!("../../../scenarios/index.json");
-const FILES: [(&str, &str); 6] = [
+const FILES: [(&str, &str); 7] = [
     (
         "pendulum_reference.json",
         include_str!("../../../scenarios/pendulum_reference.json"),
@@ -37,6 +37,10 @@ const FILES: [(&str, &str); 6] = [
     (
         "pendulum_to_full_rub_seizure.json",
         include_str!("../../../scenarios/pendulum_to_full_rub_seizure.json"),
+    ),
+    (
+        "micro_bouncing.json",
+        include_str!("../../../scenarios/micro_bouncing.json"),
     ),
 ];
 
@@ -98,7 +102,7 @@ struct IndexSpan {
     code: i32,
 }
 
-/// All six scenarios, in index order.
+/// All seven scenarios, in index order.
 ///
 /// # Panics
 /// Only if the compiled-in JSON is malformed, which the crate's tests rule out.
@@ -165,7 +169,7 @@ mod tests {
     #[test]
     fn index_is_consistent() {
         let all = all();
-        assert_eq!(all.len(), 6);
+        assert_eq!(all.len(), 7);
         assert_eq!(all.iter().filter(|s| s.purpose == "principle").count(), 2);
         for s in &all {
             s.params.validate().unwrap();

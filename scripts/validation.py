@@ -862,12 +862,13 @@ def robustness_section(a, results, names, entries, rsnrs, conds, figs, limits, l
                 entry[k] = {"worst": w[0], "scenario": w[3], "condition": w[2]}
                 if any(in_limit(s, n) for n in names):
                     w2 = worst_of(lambda s2, ck, n: s2 == s and ck in keys and not in_limit(s, n), k)
+                    if w2:
+                        entry[k].update(worst_apart_from_limits=w2[0], scenario_apart=w2[3], condition_apart=w2[2])
                     if w2 and w2[0] >= 1.0:
                         txt += f" [{pct(w2[0])} %]"
                     elif w2:
                         txt += (f" [{pct(w2[0])} % ({w2[3]}"
                                 + ("" if len(keys) == 1 else f", {CONDITIONS[w2[2]].label}") + ")]")
-                        entry[k].update(worst_apart_from_limits=w2[0], scenario_apart=w2[3], condition_apart=w2[2])
                 cells.append(txt)
             worst_groups.append(entry)
             md.append(f"| {glab} | {snr_label(s)} | " + " | ".join(cells) + " |")

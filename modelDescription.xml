@@ -37,13 +37,13 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="1e-4"/>
   <ModelVariables>
-    <!-- 1 --><ScalarVariable name="x" valueReference="0" causality="input" variability="continuous" description="Horizontal displacement of the rotor centre relative to the TDB centre">
+    <!-- 1 --><ScalarVariable name="x" valueReference="0" causality="input" variability="continuous" description="Horizontal displacement of the rotor centre as the sensor reads it (zero at the sensor zero, usually the magnetic centre; the TDB centre is estimated)">
       <Real start="0" unit="m"/></ScalarVariable>
-    <!-- 2 --><ScalarVariable name="y" valueReference="1" causality="input" variability="continuous" description="Vertical displacement of the rotor centre relative to the TDB centre, up positive">
+    <!-- 2 --><ScalarVariable name="y" valueReference="1" causality="input" variability="continuous" description="Vertical displacement of the rotor centre as the sensor reads it, up positive">
       <Real start="0" unit="m"/></ScalarVariable>
     <!-- 3 --><ScalarVariable name="orbit_class" valueReference="10" causality="output" variability="discrete" description="Identified orbit response, debounced: 0 no touchdown, 1 combined rub and bouncing, 2 pendulum vibration, 3 full rub">
       <Integer/></ScalarVariable>
-    <!-- 4 --><ScalarVariable name="mean_radius_ratio" valueReference="11" causality="output" variability="discrete" description="Mean radial displacement over the analysis window divided by the clearance (noise corrected)">
+    <!-- 4 --><ScalarVariable name="mean_radius_ratio" valueReference="11" causality="output" variability="discrete" description="Mean radial displacement over the analysis window about the estimated bore centre, divided by the local bore radius (noise corrected)">
       <Real unit="1"/></ScalarVariable>
     <!-- 5 --><ScalarVariable name="dominant_frequency" valueReference="12" causality="output" variability="discrete" description="Frequency of the dominant spectral line of x; 0 when no line stands out of the noise">
       <Real unit="Hz"/></ScalarVariable>
@@ -57,9 +57,9 @@
       <Integer/></ScalarVariable>
     <!-- 10 --><ScalarVariable name="paper_class" valueReference="17" causality="output" variability="discrete" description="Class by the source paper's rule alone (uncorrected mean radius, then the dominant frequency of x)">
       <Integer/></ScalarVariable>
-    <!-- 11 --><ScalarVariable name="horizontal_amplitude_ratio" valueReference="18" causality="output" variability="discrete" description="Horizontal amplitude sqrt(2 var x) divided by the clearance (noise corrected)">
+    <!-- 11 --><ScalarVariable name="horizontal_amplitude_ratio" valueReference="18" causality="output" variability="discrete" description="Horizontal amplitude sqrt(2 var x) divided by the estimated bore radius (noise corrected)">
       <Real unit="1"/></ScalarVariable>
-    <!-- 12 --><ScalarVariable name="centroid_ratio" valueReference="19" causality="output" variability="discrete" description="Distance of the orbit centre from the bore centre divided by the clearance">
+    <!-- 12 --><ScalarVariable name="centroid_ratio" valueReference="19" causality="output" variability="discrete" description="Distance of the orbit centre from the estimated bore centre divided by the estimated bore radius">
       <Real unit="1"/></ScalarVariable>
     <!-- 13 --><ScalarVariable name="noise_std" valueReference="20" causality="output" variability="discrete" description="Estimated standard deviation of the sensor noise per axis">
       <Real unit="m"/></ScalarVariable>
@@ -69,9 +69,9 @@
       <Integer/></ScalarVariable>
     <!-- 16 --><ScalarVariable name="rejected_samples" valueReference="23" causality="output" variability="discrete" description="Samples ignored because x or y was not finite or absurdly large">
       <Integer/></ScalarVariable>
-    <!-- 17 --><ScalarVariable name="shortfall" valueReference="24" causality="output" variability="discrete" description="Mean shortfall of the radius below the clearance, mean(max(0, c - r))/c, noise corrected: 0 in permanent contact, depth times duration of the flights when bouncing">
+    <!-- 17 --><ScalarVariable name="shortfall" valueReference="24" causality="output" variability="discrete" description="Mean shortfall of the radius below the estimated bore, mean(max(0, 1 - r/R)), noise corrected: 0 in permanent contact, depth times duration of the flights when bouncing">
       <Real unit="1"/></ScalarVariable>
-    <!-- 18 --><ScalarVariable name="clearance" valueReference="100" causality="parameter" variability="fixed" description="Radial clearance of the touchdown bearing">
+    <!-- 18 --><ScalarVariable name="clearance" valueReference="100" causality="parameter" variability="fixed" description="Radial clearance of the touchdown bearing as specified: the prior of the bore estimate and its plausibility reference">
       <Real start="0.25e-3" min="1e-6" max="0.1" unit="m"/></ScalarVariable>
     <!-- 19 --><ScalarVariable name="sample_rate" valueReference="101" causality="parameter" variability="fixed" description="Rate at which the identifier samples its inputs, whatever the communication step">
       <Real start="10000" min="10" max="10e6" unit="Hz"/></ScalarVariable>
@@ -103,6 +103,26 @@
       <Integer start="2" min="1" max="1000"/></ScalarVariable>
     <!-- 33 --><ScalarVariable name="input_interpolation" valueReference="114" causality="parameter" variability="fixed" description="How samples between communication points are formed: 0 hold the inputs of the current communication point, 1 interpolate linearly between the last two communication points (one communication step of delay)">
       <Integer start="0" min="0" max="1"/></ScalarVariable>
+    <!-- 34 --><ScalarVariable name="bore_centre_x" valueReference="25" causality="output" variability="discrete" description="Horizontal position of the centre of the contact circle (the TDB bore as the journal meets it) in the sensors' frame, estimated from the orbit; 0 while only the prior is known">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 35 --><ScalarVariable name="bore_centre_y" valueReference="26" causality="output" variability="discrete" description="Vertical position of the centre of the contact circle in the sensors' frame, as bore_centre_x">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 36 --><ScalarVariable name="bore_radius" valueReference="27" causality="output" variability="discrete" description="Radius of the contact circle estimated from the orbit (the clearance parameter until contact has been seen), within bore_tolerance of the clearance parameter">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 37 --><ScalarVariable name="bore_quality" valueReference="28" causality="output" variability="discrete" description="Fraction of the contact circle covered by the contact points behind the estimate, 0 to 1 (1 after a full rub, about 0.2 after a pendulum)">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 38 --><ScalarVariable name="bore_valid" valueReference="29" causality="output" variability="discrete" description="True once the bore estimate rests on contact points covering at least 30 degrees of the circle">
+      <Boolean/></ScalarVariable>
+    <!-- 39 --><ScalarVariable name="texture" valueReference="30" causality="output" variability="discrete" description="RMS residual of the window's own circle fit over its radius, noise corrected: a few per cent in permanent contact, more when the rotor flies between impacts">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 40 --><ScalarVariable name="envelope_share" valueReference="31" causality="output" variability="discrete" description="Share of the window's samples at the contact circle (radius ratio within the noise band of 1), 0 to 1">
+      <Real unit="1"/></ScalarVariable>
+    <!-- 41 --><ScalarVariable name="runout_amplitude" valueReference="32" causality="output" variability="discrete" description="Amplitude of the forward line above the split frequency taken for sensor-target runout (1.5 to 10 % of the clearance) and allowed for in the cues; 0 when none">
+      <Real unit="m"/></ScalarVariable>
+    <!-- 42 --><ScalarVariable name="bore_estimation" valueReference="116" causality="parameter" variability="fixed" description="Estimate the bore geometry (centre and radius of the contact circle) from the orbit and measure every cue against it; false measures against a circle of radius clearance centred on the sensor zero">
+      <Boolean start="true"/></ScalarVariable>
+    <!-- 43 --><ScalarVariable name="bore_tolerance" valueReference="117" causality="parameter" variability="fixed" description="Plausibility bound of the bore estimate: its radius may differ from clearance, and its centre from the sensor zero, by at most this fraction of clearance">
+      <Real start="0.3" min="0.01" max="0.9" unit="1"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -121,6 +141,14 @@
       <Unknown index="15"/>
       <Unknown index="16"/>
       <Unknown index="17"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -138,6 +166,14 @@
       <Unknown index="15"/>
       <Unknown index="16"/>
       <Unknown index="17"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -361,6 +361,11 @@ def main() -> int:
     v = crit(res, "push_10k_samples")
     if v is not None:
         w(f"| 10 000 pushes (≈ 63 analyses), per sample | {fmt_ns(v[0] / 1e4)} | {fmt_ns(v[1] / 1e4)} |")
+    v0 = crit(res, "push_10k_samples_without_bore_estimation")
+    if v0 is not None:
+        w(f"| the same, bore estimator off, per sample | {fmt_ns(v0[0] / 1e4)} | {fmt_ns(v0[1] / 1e4)} |")
+        if v is not None:
+            w(f"| cost of the bore estimator (on / off, same run) | {v[0] / v0[0]:.2f}× | {v[1] / v0[1]:.2f}× |")
     w("")
     w("Under shared load the means carry the preempted iterations; the medians are the typical cost.")
     w("")

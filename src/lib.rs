@@ -108,6 +108,8 @@ pub fn settings_from(vars: &Variables) -> Result<Settings, String> {
             vars.hysteresis
         )
     })?;
+    s.bore_estimation = vars.bore_estimation;
+    s.bore_tolerance = vars.bore_tolerance;
     s.validate().map_err(|e| format!("parameter {e}"))?;
     Ok(s)
 }
@@ -128,6 +130,14 @@ fn write_outputs(vars: &mut Variables, d: &Decision, det: &Detector) {
     vars.full_rub_score = d.full_rub_score;
     vars.analyses = i32::try_from(d.analyses).unwrap_or(i32::MAX);
     vars.rejected_samples = i32::try_from(det.rejected()).unwrap_or(i32::MAX);
+    vars.bore_centre_x = d.bore.centre_x;
+    vars.bore_centre_y = d.bore.centre_y;
+    vars.bore_radius = d.bore.radius;
+    vars.bore_quality = d.bore.quality;
+    vars.bore_valid = d.bore.valid;
+    vars.texture = d.texture;
+    vars.envelope_share = d.envelope_share;
+    vars.runout_amplitude = d.runout;
 }
 
 impl OrbitIdentifier {

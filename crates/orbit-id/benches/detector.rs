@@ -39,6 +39,24 @@ fn bench(c: &mut Criterion) {
             }
         })
     });
+    // The same build with the bore estimator off: the baseline of its cost.
+    let off = Settings {
+        bore_estimation: false,
+        ..settings.clone()
+    };
+    let mut det_off = Detector::new(off).unwrap();
+    for (&x, &y) in sig.x.iter().zip(&sig.y).take(settings.window_len) {
+        det_off.push(x, y);
+    }
+    let mut j = 0usize;
+    g.bench_function("push_10k_samples_without_bore_estimation", |b| {
+        b.iter(|| {
+            for _ in 0..n {
+                j = (j + 1) % sig.len();
+                black_box(det_off.push(black_box(sig.x[j]), black_box(sig.y[j])));
+            }
+        })
+    });
     g.throughput(Throughput::Elements(1));
 
     // A detector one sample before its next hop.

@@ -8,6 +8,7 @@ use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 use serde::{Deserialize, Serialize};
 
+use crate::bore::{BoreEstimate, BoreScratch, BoreState, Moments, Update};
 use crate::paper::paper_rule;
 use crate::settings::{Settings, SettingsError};
 
@@ -63,6 +64,18 @@ pub struct Decision {
     pub full_rub_score: f64,
     /// Confidence in `class`, [0, 1].
     pub confidence: f64,
+    /// Texture of the window: RMS residual of the window's own circle fit over its radius,
+    /// noise corrected, 1. Needs no geometry: a few per cent in permanent contact, more when
+    /// the rotor flies between impacts.
+    pub texture: f64,
+    /// Share of the window's samples at the contact circle (radius ratio within the noise
+    /// band of 1), [0, 1].
+    pub envelope_share: f64,
+    /// Amplitude of the forward line above the split frequency taken for sensor-target runout
+    /// and allowed for in the texture, the shortfall and the envelope, m; 0 when none.
+    pub runout: f64,
+    /// The bore geometry the cues were measured against (sensors' frame, m).
+    pub bore: BoreEstimate,
     /// False until the first window has filled and been analysed.
     pub ready: bool,
     /// Number of analyses so far.
@@ -84,24 +97,45 @@ impl Default for Decision {
             noise_std: 0.0,
             full_rub_score: 0.0,
             confidence: 0.0,
+            texture: 0.0,
+            envelope_share: 0.0,
+            runout: 0.0,
+            bore: BoreEstimate::default(),
             ready: false,
             analyses: 0,
         }
     }
 }
 
-/// Window sums: Σx, Σy, Σx², Σy², Σr (r² = x² + y² needs no sum of its own), and the sum of
-/// the shortfall of the radius below the clearance, Σ max(0, c − r).
+/// Window sums: Σx, Σy, Σx², Σy².
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 struct Sums {
     x: f64,
     y: f64,
     xx: f64,
     yy: f64,
-    r: f64,
-    short: f64,
 }
 
+/// One hop of samples as the analyses see it: where it lies in the ring, its moments
+/// (geometry free), and its sums against the bore geometry (recomputed when the geometry
+/// moves).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+struct Block {
+    /// Ring index of the oldest sample.
+    start: usize,
+    len: usize,
+    /// Moments of the samples in clearances of the prior, about the sensor zero.
+    moments: Moments,
+    /// Σ r/R_local about the estimated centre, and Σ (r/R_local)².
+    ratio: f64,
+    ratio2: f64,
+    /// Σ max(0, 1 − r/R_local).
+    short: f64,
+    /// Number of samples with r/R_local within the envelope band of 1.
+    at_envelope: f64,
+    /// Σ r about the sensor zero, in clearances of the prior (the paper's rule).
+    r0: f64,
+}
 /// Debounce state.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 struct Debounce {
@@ -156,6 +190,14 @@ pub struct State {
     /// accumulates beyond one window.
     fresh: Sums,
     fresh_count: usize,
+    /// Samples accepted since the last analysis closed its block.
+    open: usize,
+    /// Ring of blocks covering (at most) the window, oldest at `block_head`.
+    blocks: Vec<Block>,
+    block_head: usize,
+    block_count: usize,
+    /// The bore-geometry estimate.
+    bore: BoreState,
     debounce: Debounce,
     decision: Decision,
     samples: u64,
@@ -163,7 +205,7 @@ pub struct State {
 }
 
 impl State {
-    fn new(len: usize) -> State {
+    fn new(len: usize, hop: usize) -> State {
         State {
             xs: vec![0.0; len],
             ys: vec![0.0; len],
@@ -174,6 +216,11 @@ impl State {
             sums: Sums::default(),
             fresh: Sums::default(),
             fresh_count: 0,
+            open: 0,
+            blocks: vec![Block::default(); block_capacity(len, hop)],
+            block_head: 0,
+            block_count: 0,
+            bore: BoreState::default(),
             debounce: Debounce::default(),
             decision: Decision::default(),
             samples: 0,
@@ -199,8 +246,30 @@ impl State {
         if self.xs.iter().chain(&self.ys).any(|v| !v.is_finite()) {
             return Err("non-finite sample in the window".into());
         }
+        let cap = block_capacity(l, s.hop);
+        if self.blocks.len() != cap
+            || self.block_head >= cap
+            || self.block_count > cap
+            || self.open > l
+            || self.blocks.iter().any(|b| b.start >= l || b.len > l)
+        {
+            return Err(format!(
+                "block ring of {} blocks (head {}, count {}, open {}), expected {cap} blocks for window_len = {l} and hop = {}",
+                self.blocks.len(),
+                self.block_head,
+                self.block_count,
+                self.open,
+                s.hop
+            ));
+        }
+        self.bore.check(s.bore_tolerance)?;
         Ok(())
     }
+}
+
+/// Blocks the ring must hold: a window's worth of hops, plus the one being added.
+fn block_capacity(window_len: usize, hop: usize) -> usize {
+    window_len.div_ceil(hop.max(1)) + 2
 }
 
 /// Everything derived from the settings: FFT plan, taper, work buffers. Not serialised.
@@ -214,6 +283,7 @@ struct Engine {
     scratch: Vec<Complex64>,
     pz: Vec<f64>,
     px: Vec<f64>,
+    bore: BoreScratch,
 }
 
 impl Engine {
@@ -234,6 +304,7 @@ impl Engine {
             scratch,
             pz: vec![0.0; n],
             px: vec![0.0; n / 2 + 1],
+            bore: BoreScratch::default(),
         }
     }
 }
@@ -307,7 +378,8 @@ impl Detector {
     /// Nothing allocates after this.
     pub fn new(settings: Settings) -> Result<Detector, SettingsError> {
         settings.validate()?;
-        let state = State::new(settings.window_len);
+        let mut state = State::new(settings.window_len, settings.hop);
+        state.decision.bore = state.bore.estimate(settings.clearance);
         let engine = Engine::new(&settings);
         Ok(Detector {
             settings,
@@ -346,6 +418,11 @@ impl Detector {
         &self.state
     }
 
+    /// The bore-geometry estimate (in clearances of the prior).
+    pub fn bore(&self) -> &BoreState {
+        &self.state.bore
+    }
+
     /// The latest decision.
     pub fn decision(&self) -> &Decision {
         &self.state.decision
@@ -375,8 +452,14 @@ impl Detector {
         st.sums = Sums::default();
         st.fresh = Sums::default();
         st.fresh_count = 0;
+        st.open = 0;
+        st.blocks.fill(Block::default());
+        st.block_head = 0;
+        st.block_count = 0;
+        st.bore.reset();
         st.debounce = Debounce::default();
         st.decision = Decision::default();
+        st.decision.bore = st.bore.estimate(self.settings.clearance);
         st.samples = 0;
         st.rejected = 0;
     }
@@ -405,7 +488,6 @@ impl Detector {
         }
         let finished = self.flush();
         let l = self.settings.window_len;
-        let c = self.settings.clearance;
         let st = &mut self.state;
         let h = st.head;
         if st.filled == l {
@@ -414,35 +496,27 @@ impl Detector {
             st.sums.y -= oy;
             st.sums.xx -= ox * ox;
             st.sums.yy -= oy * oy;
-            let or = (ox * ox + oy * oy).sqrt();
-            st.sums.r -= or;
-            st.sums.short -= (c - or).max(0.0);
         } else {
             st.filled += 1;
         }
         st.xs[h] = x;
         st.ys[h] = y;
         let (x2, y2) = (x * x, y * y);
-        let r = (x2 + y2).sqrt();
-        let short = (c - r).max(0.0);
         st.sums.x += x;
         st.sums.y += y;
         st.sums.xx += x2;
         st.sums.yy += y2;
-        st.sums.r += r;
-        st.sums.short += short;
         st.fresh.x += x;
         st.fresh.y += y;
         st.fresh.xx += x2;
         st.fresh.yy += y2;
-        st.fresh.r += r;
-        st.fresh.short += short;
         st.fresh_count += 1;
         if st.fresh_count == l {
             st.sums = st.fresh;
             st.fresh = Sums::default();
             st.fresh_count = 0;
         }
+        st.open += 1;
         st.head = if h + 1 == l { 0 } else { h + 1 };
         st.samples += 1;
         st.since += 1;
@@ -506,18 +580,62 @@ impl Detector {
         en.fft.process_with_scratch(&mut en.buf, &mut en.scratch);
     }
 
-    /// Second half of an analysis: spectra, noise floor, cues, decision, debounce.
+    /// Second half of an analysis: spectra and noise floor, the new block and the bore
+    /// geometry, the window cues, the decision, the debounce.
     fn finish_analysis(&mut self) {
+        let spec = self.spectral_cues();
         let s = &self.settings;
+        let c = s.clearance;
+        // Noise per axis in clearances of the prior.
+        let sn = spec.sigma2.sqrt() / c;
+        // Runout in clearances; a line larger than RUNOUT_MAX is the orbit, not runout.
+        let runout = Some(spec.runout / c)
+            .filter(|a| (RUNOUT_MIN..=RUNOUT_MAX).contains(a))
+            .unwrap_or(0.0);
+        // Under heavy noise the texture cannot tell a rotor hopping at the bottom from one
+        // swinging there; a coherent line (the swing, or a whirl) must then confirm contact.
+        let coherent = spec.x_line || spec.whirl;
+        let texture = self.close_blocks(sn, runout, coherent);
+        let win = self.window_cues(&spec, sn, runout, texture);
+        let s = &self.settings;
+        let (raw, conf, score) = classify(&win, &spec, s);
+        let paper = paper_rule(win.paper_ratio, spec.fx, s);
+
         let st = &mut self.state;
+        let d = &mut st.decision;
+        let db = &mut st.debounce;
+        d.ready = true;
+        // The first analysis sets the class: there is no established class to protect yet.
+        d.class = if d.analyses == 0 {
+            raw
+        } else {
+            db.update(d.class, raw, s.hysteresis)
+        };
+        d.raw_class = raw;
+        d.paper_class = paper;
+        d.mean_radius_ratio = win.rho;
+        d.dominant_frequency = if spec.x_line { spec.fx } else { 0.0 };
+        d.whirl_frequency = if spec.whirl { spec.fz } else { 0.0 };
+        d.horizontal_amplitude_ratio = win.amp;
+        d.centroid_ratio = win.centroid;
+        d.shortfall_ratio = win.shortfall;
+        d.noise_std = spec.sigma2.sqrt();
+        d.full_rub_score = score;
+        d.texture = win.texture;
+        d.envelope_share = win.envelope_share;
+        d.runout = runout * c;
+        d.bore = st.bore.estimate(c);
+        d.confidence = if raw == d.class { conf } else { 1.0 - conf }.clamp(0.0, 1.0);
+        d.analyses += 1;
+    }
+
+    /// Power spectra of `z = x + i·y` and `x` from the FFT buffer, the noise floor, and the
+    /// dominant lines with their tests.
+    fn spectral_cues(&mut self) -> Spectral {
+        let s = &self.settings;
         let en = &mut self.engine;
         let l = s.window_len;
         let n = en.buf.len();
-        let lf = l as f64;
-        let c = s.clearance;
-        let acc = st.sums;
-        let mx = acc.x / lf;
-        let my = acc.y / lf;
 
         // Bins inside the main lobe of DC (±2 resolution cells of the window) are not used.
         let kmin = ((2 * n).div_ceil(l)).clamp(1, n / 2 - 1);
@@ -582,90 +700,494 @@ impl Detector {
         let fz = (kz_signed + parabolic(en.pz[kz - 1], pz_peak, en.pz[(kz + 1) % n])) * df;
         let whirl = z_line && direction.abs() > DIRECTIONAL;
 
-        // Window statistics, noise corrected.
-        let var_x = (acc.xx / lf - mx * mx).max(0.0);
-        let mean_r = acc.r / lf;
+        // Runout: a small forward line above the split frequency (the sensor target's runout
+        // turns with the rotor: a circle at +Ω in the full spectrum, nothing at −Ω). Its
+        // power is what the forward bins hold beyond their mirrors.
+        let ksplit = ((s.split_frequency / df).ceil() as usize).clamp(kmin + 1, half - 1);
+        let (mut kr, mut br) = (0, 0.0);
+        for k in ksplit..half {
+            let excess = en.pz[k] - en.pz[n - k];
+            if excess > br {
+                br = excess;
+                kr = k;
+            }
+        }
+        // Amplitude from the power of the main lobe (±2 bins) beyond its mirror: a line
+        // a·e^{iωt} puts N·a²·Σw² into the spectrum (Parseval), nearly all in its main lobe.
+        let runout = if kr > RUNOUT_SPREAD_BINS
+            && kr + RUNOUT_SPREAD_BINS < half
+            && en.pz[kr] > threshold * floor_z
+        {
+            let excess = |lo: usize, hi: usize| {
+                (lo..=hi)
+                    .map(|j| en.pz[j] - en.pz[n - j])
+                    .sum::<f64>()
+                    .max(0.0)
+            };
+            let lobe = excess(kr - 2, kr + 2);
+            let wide = excess(kr - RUNOUT_SPREAD_BINS, kr + RUNOUT_SPREAD_BINS);
+            // A runout line is sharp (a rotating vector of constant amplitude); the forward
+            // share of a bouncing rotor's motion is spread over many bins.
+            if lobe >= RUNOUT_CONCENTRATION * wide {
+                (lobe / (n as f64 * en.taper_sq_sum)).sqrt()
+            } else {
+                0.0
+            }
+        } else {
+            0.0
+        };
+        Spectral {
+            sigma2,
+            fx,
+            x_line,
+            fz,
+            z_line,
+            whirl,
+            runout,
+        }
+    }
+
+    /// Closes the block of the samples taken since the last analysis (split into hops at the
+    /// first analysis), evicts the blocks that left the window, feeds the new samples to the
+    /// bore estimator and refits it, and brings the blocks' geometry sums up to date: the new
+    /// blocks always, all of them when the geometry moved.
+    fn close_blocks(&mut self, sn: f64, runout: f64, coherent: bool) -> f64 {
+        let s = &self.settings;
+        let st = &mut self.state;
+        let l = s.window_len;
+        let hop = s.hop;
+        let inv_c = 1.0 / s.clearance;
+        let cap = st.blocks.len();
+        // The newest `open` samples end just before `head`; split them into hops, the oldest
+        // chunk taking the remainder.
+        let mut remaining = st.open;
+        let mut start = (st.head + l - remaining) % l;
+        let mut len = match remaining % hop {
+            0 => hop.min(remaining),
+            r => r,
+        };
+        let mut new_blocks = 0;
+        while remaining > 0 {
+            let slot = (st.block_head + st.block_count) % cap;
+            st.blocks[slot] = Block {
+                start,
+                len,
+                moments: block_moments(&st.xs, &st.ys, start, len, inv_c),
+                ..Block::default()
+            };
+            if st.block_count < cap {
+                st.block_count += 1;
+            } else {
+                st.block_head = (st.block_head + 1) % cap;
+            }
+            new_blocks += 1;
+            remaining -= len;
+            start = (start + len) % l;
+            len = hop.min(remaining);
+        }
+        st.open = 0;
+        // Keep at most a window of samples.
+        let mut total: usize = (0..st.block_count)
+            .map(|i| st.blocks[(st.block_head + i) % cap].len)
+            .sum();
+        while total > l && st.block_count > 1 {
+            total -= st.blocks[st.block_head].len;
+            st.block_head = (st.block_head + 1) % cap;
+            st.block_count -= 1;
+            new_blocks = new_blocks.min(st.block_count);
+        }
+
+        // The window's own circle and its texture (clearances), the runout's share of the
+        // radial variance (a²/2) taken out.
+        let mut wm = Moments::default();
+        for i in 0..st.block_count {
+            wm.merge(&st.blocks[(st.block_head + i) % cap].moments);
+        }
+        // Two circles: the free fit (a long arc tells its radius) and the fit with the bore's
+        // radius held (a short arc does not; a free fit would curl round a cloud of points).
+        // The texture is the smaller residual of the two, a free circle counting only when it
+        // is a plausible bore.
+        let s2 = sn * sn;
+        let tol = s.bore_tolerance;
+        let free = wm.circle_fit(s2).filter(|f| {
+            (f.radius - 1.0).abs() <= tol + 2.0 * sn && f.cu.hypot(f.cv) <= tol + 2.0 * sn
+        });
+        let (cu, cv) = st.bore.centre();
+        let held = wm.circle_fit_with_radius(s2, st.bore.radius(), cu, cv);
+        let residual = |f: &crate::bore::CircleFit| f.texture * f.radius;
+        let fit = match (free, held) {
+            (Some(a), Some(b)) => Some(if residual(&a) <= residual(&b) { a } else { b }),
+            (a, b) => a.or(b),
+        };
+        let texture = fit.map_or(0.0, |f| {
+            let t = residual(&f);
+            (t * t - 0.5 * runout * runout).max(0.0).sqrt()
+        });
+
+        // The new blocks against the current geometry, and the texture against the map: the
+        // spread of r/R_local (noise and runout taken out), which follows a contact curve the
+        // circle cannot (an ellipse from unequal gains).
+        let band = envelope_band(sn);
+        let update = |st: &mut State, from: usize| {
+            for i in from..st.block_count {
+                let k = (st.block_head + i) % cap;
+                let b = st.blocks[k];
+                let g = block_geometry(&st.xs, &st.ys, b.start, b.len, inv_c, &st.bore, band);
+                let blk = &mut st.blocks[k];
+                blk.ratio = g.ratio;
+                blk.ratio2 = g.ratio2;
+                blk.short = g.short;
+                blk.at_envelope = g.at_envelope;
+                blk.r0 = g.r0;
+            }
+        };
+        update(st, st.block_count - new_blocks);
+        let (mut n, mut t1, mut t2) = (0.0, 0.0, 0.0);
+        for i in 0..st.block_count {
+            let b = &st.blocks[(st.block_head + i) % cap];
+            n += b.len as f64;
+            t1 += b.ratio;
+            t2 += b.ratio2;
+        }
+        let radius = st.bore.radius();
+        let (sb, ab) = (sn / radius, runout / radius);
+        let var_t = t2 / n - (t1 / n) * (t1 / n) - sb * sb - 0.5 * ab * ab;
+        let texture = texture.min(var_t.max(0.0).sqrt() * radius);
+
+        // The bore geometry.
+        if s.bore_estimation {
+            let mut mode = learning_mode(fit.as_ref(), texture, &wm, sn, runout, st, s);
+            if mode == Update::Contact && sn > TEXTURE_RELIABLE_NOISE && !coherent {
+                mode = Update::None;
+            }
+            for i in st.block_count - new_blocks..st.block_count {
+                let b = st.blocks[(st.block_head + i) % cap];
+                let points = ring_points(&st.xs, &st.ys, b.start, b.len, inv_c);
+                st.bore.learn(
+                    points,
+                    mode,
+                    sn,
+                    runout,
+                    s.bore_tolerance,
+                    &mut self.engine.bore,
+                );
+            }
+            if st.bore.fit(s.bore_tolerance) > RESCAN_MOVE {
+                update(st, 0);
+            } else {
+                update(st, st.block_count - new_blocks);
+            }
+        }
+        texture
+    }
+
+    /// The window's cues against the bore geometry, noise corrected.
+    fn window_cues(&self, spec: &Spectral, sn: f64, runout: f64, texture: f64) -> WindowCues {
+        let s = &self.settings;
+        let st = &self.state;
+        let c = s.clearance;
+        let lf = s.window_len as f64;
+        let cap = st.blocks.len();
+        let (mut n, mut ratio, mut short, mut env, mut r0) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for i in 0..st.block_count {
+            let b = &st.blocks[(st.block_head + i) % cap];
+            n += b.len as f64;
+            ratio += b.ratio;
+            short += b.short;
+            env += b.at_envelope;
+            r0 += b.r0;
+        }
+        let n = n.max(1.0);
+        let (cu, cv) = st.bore.centre();
+        let radius = st.bore.radius();
+        // Noise per axis relative to the bore.
+        let sb = sn / radius;
+        let mean_t = ratio / n;
         // Rice: E[r] ≈ s + σ²/(2s) for a point at radius s under 2-D noise σ per axis;
         // inverted, s = (E + sqrt(E² − 2σ²))/2.
-        let radius = 0.5 * (mean_r + (mean_r * mean_r - 2.0 * sigma2).max(0.0).sqrt());
-        let rho = radius / c;
-        let amp = (2.0 * (var_x - sigma2).max(0.0)).sqrt() / c;
-        let centroid = (mx * mx + my * my).sqrt() / c;
-        // Radial noise σ on a point at the wall adds E[(−n)⁺] = σ/√(2π) to the shortfall.
-        let shortfall = (acc.short / lf - sigma2.sqrt() * FRAC_1_SQRT_2PI).max(0.0) / c;
-
-        // The paper's rule on the same window.
-        let paper = paper_rule(mean_r / c, fx, s);
-
-        // Full identifier. The contact cues vote first (they are needed for the whirl
-        // exception of the shortfall test).
-        let score = {
-            let mut votes = 0.0;
-            let mut count = 0.0;
-            if x_line {
-                votes += freq_vote(fx, s.split_frequency);
-                count += 1.0;
-            }
-            if z_line {
-                votes += if whirl {
-                    freq_vote(fz, s.split_frequency)
-                } else {
-                    PLANAR_VOTE
-                };
-                count += 1.0;
-            }
-            votes += ((amp - s.amplitude_split) / SHAPE_VOTE_WIDTH).tanh();
-            votes += ((s.centroid_split - centroid) / SHAPE_VOTE_WIDTH).tanh();
-            count += 2.0;
-            votes / count
-        };
-        let short_d = shortfall_distance(shortfall, s);
-        let (raw, conf, score) = if rho < s.no_touchdown_ratio {
-            (
-                OrbitClass::NoTouchdown,
-                margin(s.no_touchdown_ratio - rho),
-                0.0,
-            )
-        } else if rho < s.contact_ratio {
-            let d = (rho - s.no_touchdown_ratio).min(s.contact_ratio - rho);
-            (OrbitClass::RubBouncing, margin(d), 0.0)
-        } else if score > 0.0 {
-            // A whirl round the bore: the shortfall is not a flight here, the race and its
-            // support orbit with the rotor, and the housing-fixed sensor sees r < c.
-            let conf = margin(rho - s.contact_ratio) * (0.5 + 0.5 * score);
-            (OrbitClass::FullRub, conf, score)
-        } else if short_d > 0.0 {
-            let conf = margin(short_d.min(rho - s.no_touchdown_ratio));
-            (OrbitClass::RubBouncing, conf, score)
-        } else {
-            let d = (rho - s.contact_ratio).min(-short_d);
-            let conf = margin(d) * (0.5 - 0.5 * score);
-            (OrbitClass::Pendulum, conf, score)
-        };
-
-        // Debounce.
-        let d = &mut st.decision;
-        let db = &mut st.debounce;
-        d.ready = true;
-        // The first analysis sets the class: there is no established class to protect yet.
-        d.class = if d.analyses == 0 {
-            raw
-        } else {
-            db.update(d.class, raw, s.hysteresis)
-        };
-        d.raw_class = raw;
-        d.paper_class = paper;
-        d.mean_radius_ratio = rho;
-        d.dominant_frequency = if x_line { fx } else { 0.0 };
-        d.whirl_frequency = if whirl { fz } else { 0.0 };
-        d.horizontal_amplitude_ratio = amp;
-        d.centroid_ratio = centroid;
-        d.shortfall_ratio = shortfall;
-        d.noise_std = sigma2.sqrt();
-        d.full_rub_score = score;
-        d.confidence = if raw == d.class { conf } else { 1.0 - conf }.clamp(0.0, 1.0);
-        d.analyses += 1;
+        let rho = 0.5 * (mean_t + (mean_t * mean_t - 2.0 * sb * sb).max(0.0).sqrt());
+        let mx = st.sums.x / lf;
+        let my = st.sums.y / lf;
+        let var_x = (st.sums.xx / lf - mx * mx).max(0.0);
+        let amp = (2.0 * (var_x - spec.sigma2).max(0.0)).sqrt() / (c * radius);
+        let centroid = (mx / c - cu).hypot(my / c - cv) / radius;
+        // Radial noise σ on a point at the wall adds E[(−n)⁺] = σ/√(2π) to the shortfall, a
+        // runout of amplitude a adds a/π (the mean of the negative half of a cosine); the two
+        // together are taken as the root sum of squares, exact at either limit.
+        let ab = runout / radius;
+        let bias = (sb * sb / core::f64::consts::TAU
+            + ab * ab / (core::f64::consts::PI * core::f64::consts::PI))
+            .sqrt();
+        let shortfall = (short / n - bias).max(0.0);
+        let texture = texture / radius;
+        WindowCues {
+            rho,
+            paper_ratio: r0 / n,
+            amp,
+            centroid,
+            shortfall,
+            texture,
+            envelope_share: env / n,
+            noise: sb,
+        }
     }
+}
+
+/// Half-width (bins) of the neighbourhood against which a runout line must stand out, and the
+/// share of that neighbourhood's forward excess power its main lobe (±2 bins) must hold.
+const RUNOUT_SPREAD_BINS: usize = 10;
+const RUNOUT_CONCENTRATION: f64 = 0.7;
+/// Largest forward line taken for runout, clearances (the sensor targets' runout is 1–5 %).
+const RUNOUT_MAX: f64 = 0.1;
+/// Smallest forward line taken for runout, clearances. Below it the line changes the cues
+/// by less than their margins, and it is as likely the journal's own synchronous motion
+/// between impacts (the unbalance response of a chattering rotor, `e/c` ≈ 1 %), which the
+/// envelope must not widen over.
+const RUNOUT_MIN: f64 = 0.015;
+/// Allowance of the contact texture per unit of noise (the texture's noise correction is
+/// uncertain by a fraction of the noise).
+const CONTACT_TEXTURE_NOISE: f64 = 0.1;
+/// Allowance of the contact texture per unit of runout.
+const CONTACT_TEXTURE_RUNOUT: f64 = 0.4;
+/// Noise per axis (clearances) above which the texture alone does not prove contact
+/// (about 17 dB).
+const TEXTURE_RELIABLE_NOISE: f64 = 0.05;
+/// Mean resultant length below which the window's points cover most of the circle.
+const LONG_ARC_RESULTANT: f64 = 0.5;
+/// Largest texture of a contact window that covers most of the circle (an ellipse of axes
+/// within ±10 % of each other leaves about 0.07).
+const LONG_ARC_TEXTURE: f64 = 0.1;
+/// Texture (bore radii) above which even a whirl is bouncing: a whirl in contact leaves at
+/// most the ellipse of unequal gains (≈ 0.07) and a little runout.
+const WHIRL_TEXTURE: f64 = 0.15;
+/// Mean radius ratio below which that rough, short-falling path counts as bouncing (a whirl
+/// that drags the housing out on its support shows radii well beyond the bore).
+const WHIRL_TEXTURE_MAX_RATIO: f64 = 1.1;
+/// Texture (bore radii) above which a window not in whirl is bouncing, and its allowance per
+/// unit of noise.
+const TEXTURE_BOUNCE: f64 = 0.04;
+const TEXTURE_BOUNCE_NOISE: f64 = 0.15;
+
+/// Moves of the geometry (clearances) beyond which every block's geometry sums are recomputed.
+const RESCAN_MOVE: f64 = 0.002;
+
+/// The spectral cues of one analysis.
+struct Spectral {
+    /// Noise variance per axis, m².
+    sigma2: f64,
+    /// Dominant line of x, Hz, and whether it passed the tests.
+    fx: f64,
+    x_line: bool,
+    /// Dominant line of z, Hz (signed), whether it passed the tests, and whether it is a whirl.
+    fz: f64,
+    z_line: bool,
+    whirl: bool,
+    /// Amplitude of the forward line taken for runout, m (0 when none).
+    runout: f64,
+}
+
+/// The window's cues against the bore geometry.
+struct WindowCues {
+    /// Noise-corrected mean radius over the local bore radius.
+    rho: f64,
+    /// The paper's uncorrected mean radius about the sensor zero over the clearance.
+    paper_ratio: f64,
+    /// Horizontal amplitude over the bore radius.
+    amp: f64,
+    /// Distance of the orbit centre from the bore centre over the bore radius.
+    centroid: f64,
+    /// Mean shortfall below the bore, noise corrected.
+    shortfall: f64,
+    /// RMS residual of the window's own circle fit over its radius, noise corrected.
+    texture: f64,
+    /// Share of samples within the envelope band of the bore.
+    envelope_share: f64,
+    /// Noise per axis over the bore radius.
+    noise: f64,
+}
+
+/// Width of the band below the local radius (ratio) inside which a sample is at the envelope.
+fn envelope_band(sn: f64) -> f64 {
+    ENVELOPE_SHARE_BAND + 2.0 * sn
+}
+
+/// Band of the envelope share without noise, 1.
+const ENVELOPE_SHARE_BAND: f64 = 0.01;
+
+/// How the new samples of this analysis may teach the bore estimator. A window whose own
+/// circle fit is smooth (texture at most [`bore::CONTACT_TEXTURE`] in clearances), whose samples
+/// are at a plausible wall and whose circle, if the arc is long enough to tell its radius, is
+/// plausible, is in permanent contact; else, at low noise, its envelope counts; else nothing.
+fn learning_mode(
+    fit: Option<&crate::bore::CircleFit>,
+    texture: f64,
+    wm: &Moments,
+    sn: f64,
+    runout: f64,
+    st: &State,
+    s: &Settings,
+) -> Update {
+    let tol = s.bore_tolerance;
+    let Some(f) = fit else {
+        return Update::None;
+    };
+    let (cu, cv) = st.bore.centre();
+    // Mean distance² from the current centre, from the moments: is the window at a wall?
+    let n = wm.n.max(1.0);
+    let mean_q = (wm.q - 2.0 * cu * wm.u - 2.0 * cv * wm.v) / n + cu * cu + cv * cv - 2.0 * sn * sn;
+    let at_wall = mean_q.max(0.0).sqrt() >= s.no_touchdown_ratio * (1.0 - tol);
+    if !at_wall {
+        return Update::None;
+    }
+    // A long arc (most of the circle: a whirl) may be an ellipse in the sensors' frame
+    // (unequal gains) and a circle fit leaves that in its residual; no bouncing orbit covers
+    // the circle with so smooth a path.
+    let limit = if f.resultant < LONG_ARC_RESULTANT {
+        LONG_ARC_TEXTURE
+    } else {
+        crate::bore::CONTACT_TEXTURE
+    };
+    // The runout correction of the texture (a²/2) is not exact: what it leaves is allowed for.
+    if texture <= limit + CONTACT_TEXTURE_NOISE * sn + CONTACT_TEXTURE_RUNOUT * runout {
+        Update::Contact
+    } else if sn <= crate::bore::ENVELOPE_MAX_NOISE {
+        Update::Envelope
+    } else {
+        Update::None
+    }
+}
+
+/// The decision of one analysis from the cues: the class, its confidence and the full-rub score.
+fn classify(w: &WindowCues, sp: &Spectral, s: &Settings) -> (OrbitClass, f64, f64) {
+    let rho = w.rho;
+    // The contact cues vote first (they are needed for the whirl exception of the shortfall
+    // test).
+    let score = {
+        let mut votes = 0.0;
+        let mut count = 0.0;
+        if sp.x_line {
+            votes += freq_vote(sp.fx, s.split_frequency);
+            count += 1.0;
+        }
+        if sp.z_line {
+            votes += if sp.whirl {
+                freq_vote(sp.fz, s.split_frequency)
+            } else {
+                PLANAR_VOTE
+            };
+            count += 1.0;
+        }
+        votes += ((w.amp - s.amplitude_split) / SHAPE_VOTE_WIDTH).tanh();
+        votes += ((s.centroid_split - w.centroid) / SHAPE_VOTE_WIDTH).tanh();
+        count += 2.0;
+        votes / count
+    };
+    let short_d = shortfall_distance(w.shortfall, s);
+    let tex_d = if s.bore_estimation {
+        (w.texture - (TEXTURE_BOUNCE + TEXTURE_BOUNCE_NOISE * w.noise))
+            * (RADIUS_MARGIN_WIDTH / TEXTURE_BOUNCE)
+    } else {
+        f64::NEG_INFINITY
+    };
+    if rho < s.no_touchdown_ratio {
+        (
+            OrbitClass::NoTouchdown,
+            margin(s.no_touchdown_ratio - rho),
+            0.0,
+        )
+    } else if rho < s.contact_ratio {
+        let d = (rho - s.no_touchdown_ratio).min(s.contact_ratio - rho);
+        (OrbitClass::RubBouncing, margin(d), 0.0)
+    } else if score > 0.0
+        && !(w.texture > WHIRL_TEXTURE + TEXTURE_BOUNCE_NOISE * w.noise
+            && short_d > 0.0
+            && rho < WHIRL_TEXTURE_MAX_RATIO)
+    {
+        // A whirl round the bore (unless its path is far rougher than any contact and falls
+        // short of the wall: a rotor thrown round the bore from impact to impact): the shortfall is not a flight here, the race and its
+        // support orbit with the rotor, and the housing-fixed sensor sees r < c.
+        let conf = margin(rho - s.contact_ratio) * (0.5 + 0.5 * score);
+        (OrbitClass::FullRub, conf, score)
+    } else if short_d > 0.0 || tex_d > 0.0 {
+        let conf = margin(short_d.max(tex_d).min(rho - s.no_touchdown_ratio));
+        (OrbitClass::RubBouncing, conf, score)
+    } else {
+        let d = (rho - s.contact_ratio).min(-short_d).min(-tex_d);
+        let conf = margin(d) * (0.5 - 0.5 * score);
+        (OrbitClass::Pendulum, conf, score)
+    }
+}
+
+/// The samples `start .. start + len` of the ring (wrapping), in clearances (`inv_c = 1/c₀`).
+#[inline]
+fn ring_points<'a>(
+    xs: &'a [f64],
+    ys: &'a [f64],
+    start: usize,
+    len: usize,
+    inv_c: f64,
+) -> impl Iterator<Item = (f64, f64)> + Clone + 'a {
+    let l = xs.len();
+    let first = len.min(l - start);
+    let a = xs[start..start + first]
+        .iter()
+        .zip(&ys[start..start + first]);
+    let b = xs[..len - first].iter().zip(&ys[..len - first]);
+    a.chain(b).map(move |(&x, &y)| (x * inv_c, y * inv_c))
+}
+
+/// Moments of a block's samples, in clearances about the sensor zero.
+fn block_moments(xs: &[f64], ys: &[f64], start: usize, len: usize, inv_c: f64) -> Moments {
+    let mut m = Moments::default();
+    for (u, v) in ring_points(xs, ys, start, len, inv_c) {
+        m.add(u, v, 1.0);
+    }
+    m
+}
+
+/// A block's sums against the bore: Σ r/R_local, Σ max(0, 1 − r/R_local), the count within
+/// `band` of the envelope, and Σ r about the sensor zero (all in clearances).
+fn block_geometry(
+    xs: &[f64],
+    ys: &[f64],
+    start: usize,
+    len: usize,
+    inv_c: f64,
+    bore: &BoreState,
+    band: f64,
+) -> BlockGeometry {
+    let (cu, cv) = bore.centre();
+    let (mut ratio, mut ratio2, mut short, mut env, mut r0) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (u, v) in ring_points(xs, ys, start, len, inv_c) {
+        r0 += (u * u + v * v).sqrt();
+        let (du, dv) = (u - cu, v - cv);
+        let r = (du * du + dv * dv).sqrt();
+        let t = if r > 0.0 {
+            r / bore.local_radius(du, dv)
+        } else {
+            0.0
+        };
+        ratio += t;
+        ratio2 += t * t;
+        short += (1.0 - t).max(0.0);
+        env += if t >= 1.0 - band { 1.0 } else { 0.0 };
+    }
+    BlockGeometry {
+        ratio,
+        ratio2,
+        short,
+        at_envelope: env,
+        r0,
+    }
+}
+
+/// A block's sums against the bore (see [`Block`]).
+struct BlockGeometry {
+    ratio: f64,
+    ratio2: f64,
+    short: f64,
+    at_envelope: f64,
+    r0: f64,
 }
 
 /// Copies one contiguous part of the ring into the FFT buffer, mean removed and tapered.
@@ -676,8 +1198,6 @@ fn copy_tapered(xs: &[f64], ys: &[f64], taper: &[f64], out: &mut [Complex64], mx
     }
 }
 
-/// `1/√(2π)`.
-const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
 
 /// Signed distance of the shortfall above its threshold, scaled to the width of the radius
 /// margin (the shortfall threshold is half as wide): > 0 bouncing.

@@ -18,7 +18,8 @@
 //! # Method
 //!
 //! Every sample enters a ring buffer of `window_len` samples and O(1) running sums (Σx, Σy,
-//! Σx², Σy², Σr). Once the window is full, every `hop` samples one analysis runs:
+//! Σx², Σy²). Once the window is full, every `hop` samples one analysis runs (its work is
+//! bounded by the window and the hop, not by the history):
 //!
 //! 1. The window is copied oldest first, its mean removed, multiplied by the taper (Hann by
 //!    default) and zero padded to the FFT size `N` (next power of two ≥ `window_len`).
@@ -27,23 +28,38 @@
 //! 3. Noise floor: the iterated clipped mean of `|Z_k|²` outside the DC main lobe (robust to
 //!    the few bins that carry lines) gives the white-noise power per bin and so the noise
 //!    standard deviation per axis `σ̂` (`E|Z_k|² = 2σ²Σw²`).
-//! 4. Cues: the noise-corrected mean radius ratio `ρ` (Rice bias `E[r] ≈ s + σ²/2s`
+//! 4. The hop's new samples become a *block*: their moments (for circle fits) and their
+//!    sums against the bore geometry. The [`bore`] estimator learns the contact circle from
+//!    them (centre, radius and a local radius per direction, with the clearance parameter as
+//!    the prior; see the module), and when it moves every block of the window is measured
+//!    again. Every cue below is measured against that geometry: radii about the estimated
+//!    centre, over the local radius; with `bore_estimation` off, against a circle of radius
+//!    `clearance` about the sensor zero.
+//! 5. Runout: the strongest forward line of `Z` above `split_frequency` beyond its mirror
+//!    (the sensor target's runout turns with the rotor) of 1.5–10 % of the clearance is taken
+//!    as runout `a`; its share is taken out of the texture (`a²/2`) and of the shortfall
+//!    (`a/π`).
+//! 6. Cues: the noise-corrected mean radius ratio `ρ` (Rice bias `E[r] ≈ s + σ²/2s`
 //!    inverted); the dominant line of `x` and the dominant line of `Z` (either sign), each
 //!    kept only if its power exceeds `peak_threshold` times the floor and its amplitude
 //!    `min_line_amplitude`; the direction of the `Z` line (a whirl when the power at `+f`
 //!    and `−f` differ by more than a factor 2); the horizontal amplitude ratio
-//!    `A_h = sqrt(2(var x − σ̂²))/c`; the orbit-centre ratio `|mean z|/c`; and the mean
-//!    shortfall of the radius below the clearance `mean(max(0, c − r))/c` (less the
-//!    `σ̂/√(2π)` that noise adds at the wall).
+//!    `A_h = sqrt(2(var x − σ̂²))/R`; the orbit-centre ratio `|mean z − centre|/R`; the mean
+//!    shortfall of the radius below the bore `mean(max(0, 1 − r/R_local))` (less what noise
+//!    and runout add at the wall, `sqrt(σ̂²/2π + a²/π²)`); the *texture*, the RMS residual of
+//!    the window's own circle (geometry free, see [`bore`]); and the share of samples at the
+//!    envelope.
 //!
 //! # Decision rule
 //!
-//! Step 1 (the paper's, on the noise-corrected mean, plus the shortfall): `ρ <
-//! no_touchdown_ratio` → no touchdown (0); `ρ < contact_ratio` or shortfall above
-//! `shortfall_ratio` → combined rub and bouncing (1) — the shortfall catches bouncing on a soft
-//! support, where impacts push `r` above `c` and keep the mean near `c`; otherwise the rotor is in
-//! permanent contact and step 2 separates pendulum (2) from full rub (3) by a vote of up to
-//! four cues, each in [−1, 1] (positive: full rub), averaged with equal weights:
+//! Step 1 (the paper's, on the noise-corrected mean, plus the shortfall and the texture): `ρ <
+//! no_touchdown_ratio` → no touchdown (0); `ρ < contact_ratio`, or (unless the contact cues
+//! vote for a whirl) shortfall above `shortfall_ratio` or texture above `0.04 + 0.15·σ̂/R` →
+//! combined rub and bouncing (1) — the shortfall catches bouncing on a soft support, where
+//! impacts push `r` above `c` and keep the mean near `c`, the texture catches flights whatever
+//! the ruler (it needs no geometry); otherwise the rotor is in permanent contact and step 2
+//! separates pendulum (2) from full rub (3) by a vote of up to four cues, each in [−1, 1]
+//! (positive: full rub), averaged with equal weights:
 //!
 //! * the line of `x` (if significant): `tanh(1.5·log₂(f/split_frequency))`;
 //! * the line of `Z` (if significant): the same on `|f|` when it is directional (a whirl),
@@ -90,10 +106,15 @@
 //!   φ₀ ≤ 90° lies `c·J0(φ₀) ≥ 0.47 c` below the bore centre, that of a whirl at 0;
 //! * `peak_threshold = ln(N/10⁻³)`: white-noise periodogram bins are exponential, so all `N`
 //!   bins stay below the threshold with probability 1 − 10⁻³;
-//! * `min_line_amplitude = 10⁻³ c`; `hysteresis = 2` (false switch ∝ p²).
+//! * `min_line_amplitude = 10⁻³ c`; `hysteresis = 2` (false switch ∝ p²);
+//! * `bore_estimation = true`, `bore_tolerance = 0.3`: clearance tolerance, wear and heat
+//!   (±10–20 %) and sensor zero offsets (5–15 % of the clearance), with margin.
 //!
 //! # Known limits
 //!
+//! * See also [`bore`]: under heavy noise (10 dB) the estimator cannot tell shallow hops at the
+//!   bottom from a pendulum on a slightly smaller bore; runout as large as a chattering rotor's
+//!   flights hides them.
 //! * Bouncing hidden by a soft support (mean radius ≥ `contact_ratio`) is caught only through
 //!   the shortfall; its noise correction `σ̂/√(2π)` is 0.09 c at SNR 10 dB, so flights that
 //!   average less than that (shallow, short hops) are then taken as permanent contact.
@@ -122,6 +143,7 @@
 //! the unchanged window, so a restored detector continues bit-identically).
 #![forbid(unsafe_code)]
 
+pub mod bore;
 mod detector;
 pub mod paper;
 mod settings;

@@ -141,6 +141,16 @@ pub struct Settings {
     /// probability p, a false switch needs p² (0.25 % for p = 5 %), at the price of one hop
     /// of latency. The first analysis sets the class directly.
     pub hysteresis: u32,
+    /// Whether the bore geometry is estimated from the orbit (see [`crate::bore`]). Default
+    /// true. Off, every cue is measured against the prior: a circle of radius `clearance`
+    /// centred on the sensor zero (the identifier as it was before the estimator, kept for
+    /// comparison).
+    pub bore_estimation: bool,
+    /// Plausibility bound of the bore estimate relative to the prior, 1: the radius may differ
+    /// from `clearance` and the centre from the sensor zero by at most this fraction of
+    /// `clearance`. Default 0.3: clearance tolerance, wear and thermal growth of ±10–20 %, and
+    /// sensor zero offsets of 5–15 % of the clearance, with margin.
+    pub bore_tolerance: f64,
 }
 
 /// A setting that is out of range: which one, the value that arrived, what was expected.
@@ -212,6 +222,8 @@ impl Settings {
             peak_threshold: 0.0,
             min_line_amplitude: 1e-3 * clearance,
             hysteresis: 2,
+            bore_estimation: true,
+            bore_tolerance: 0.3,
         }
         .with_window_len(window_len)
     }
@@ -348,6 +360,16 @@ impl Settings {
                 "min_line_amplitude",
                 self.min_line_amplitude,
                 "a finite amplitude in m ≥ 0",
+            ));
+        }
+        if !(self.bore_tolerance.is_finite()
+            && self.bore_tolerance > 0.0
+            && self.bore_tolerance <= 0.9)
+        {
+            return Err(err(
+                "bore_tolerance",
+                self.bore_tolerance,
+                "a ratio above 0 and at most 0.9",
             ));
         }
         if !(1..=1000).contains(&self.hysteresis) {

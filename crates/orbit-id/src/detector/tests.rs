@@ -61,7 +61,15 @@ fn circle_traversed_backward_gives_a_negative_whirl_frequency() {
         assert!((d.dominant_frequency - f.abs()).abs() < bin());
         assert_eq!(d.class, OrbitClass::FullRub, "{f}");
         assert_eq!(d.paper_class, OrbitClass::FullRub);
-        assert!((d.mean_radius_ratio - 1.0).abs() < 1e-9);
+        // Against the bore estimated from the circle itself (sector means sit a fraction of
+        // a per cent inside the arc they average).
+        assert!(
+            (d.mean_radius_ratio - 1.0).abs() < 5e-3,
+            "{}",
+            d.mean_radius_ratio
+        );
+        assert!(d.bore.valid && d.bore.quality > 0.7, "{:?}", d.bore);
+        assert!((d.bore.radius - C).abs() < 0.01 * C, "{:?}", d.bore);
         assert!(d.centroid_ratio < 0.02, "{}", d.centroid_ratio);
         assert!(
             (d.horizontal_amplitude_ratio - 1.0).abs() < 0.02,
@@ -72,17 +80,46 @@ fn circle_traversed_backward_gives_a_negative_whirl_frequency() {
     }
 }
 
+/// The settings with the bore estimator off: every cue against the clearance parameter.
+fn settings_without_estimator() -> Settings {
+    Settings {
+        bore_estimation: false,
+        ..settings()
+    }
+}
+
+fn last_with(sig: &Signal, s: &Settings) -> Decision {
+    *run(sig, s).last().expect("no analysis")
+}
+
 #[test]
-fn constant_radius_below_the_clearance_is_bouncing() {
-    let d = last(&synth::full_rub(C, FS, 0.5, 200.0, 0.8));
+fn constant_radius_below_the_clearance_is_bouncing_against_the_clearance() {
+    let s = settings_without_estimator();
+    let d = last_with(&synth::full_rub(C, FS, 0.5, 200.0, 0.8), &s);
     assert_eq!(d.class, OrbitClass::RubBouncing);
     assert!((d.mean_radius_ratio - 0.8).abs() < 1e-9);
-    let d = last(&synth::levitated(C, FS, 0.5, 0.0, 0.0).then(&Signal {
+    let resting_above_the_bottom = synth::levitated(C, FS, 0.5, 0.0, 0.0).then(&Signal {
         x: vec![0.0; 5000],
         y: vec![-0.8 * C; 5000],
         sample_rate: FS,
-    }));
+    });
+    let d = last_with(&resting_above_the_bottom, &s);
     assert_eq!(d.class, OrbitClass::RubBouncing);
+}
+
+#[test]
+fn a_smooth_whirl_within_the_tolerance_is_taken_as_the_bore() {
+    // With the estimator, a circle traced smoothly all round at 0.8 c is a bore 20 % smaller
+    // than the clearance parameter says (inside the ±30 % tolerance): a full rub.
+    let d = last(&synth::full_rub(C, FS, 0.5, 200.0, 0.8));
+    assert_eq!(d.class, OrbitClass::FullRub);
+    assert!((d.bore.radius - 0.8 * C).abs() < 0.01 * C, "{:?}", d.bore);
+    assert!((d.mean_radius_ratio - 1.0).abs() < 5e-3);
+    // Beyond the tolerance it is not: at 0.6 c the bore is held at 0.7 c and the orbit is
+    // well inside it.
+    let d = last(&synth::full_rub(C, FS, 0.5, 200.0, 0.6));
+    assert_eq!(d.class, OrbitClass::RubBouncing);
+    assert!((d.bore.radius - 0.7 * C).abs() < 1e-3 * C, "{:?}", d.bore);
 }
 
 #[test]
@@ -128,18 +165,26 @@ fn bouncing_is_bouncing() {
 #[test]
 fn bouncing_on_a_soft_support_is_caught_by_the_shortfall() {
     let sig = synth::soft_support_bouncing(C, FS, 1.0, 0.014, 0.006, 0.2, 0.06);
-    let d = last(&sig);
+    // Against the clearance, the impacts pressed 6 % into the support keep the mean radius
+    // near c: only the shortfall sees the flights.
+    let d = last_with(&sig, &settings_without_estimator());
     assert!(d.mean_radius_ratio > 0.99, "{}", d.mean_radius_ratio);
+    assert_eq!(d.class, OrbitClass::RubBouncing);
+    // The estimator takes the envelope of the impacts (1.06 c below the centre) as the wall.
+    let d = last(&sig);
+    let bottom = d.bore.centre_y - d.bore.radius;
+    assert!((bottom + 1.06 * C).abs() < 0.01 * C, "{:?}", d.bore);
     assert_eq!(
         d.paper_class,
         OrbitClass::Pendulum,
         "the mean radius alone misses it"
     );
     assert_eq!(d.class, OrbitClass::RubBouncing);
-    // 30 % of the time in flights 2/3·0.2 c deep on average: 0.04, less what the broadband
+    // 30 % of the time in flights 2/3·0.2 c deep on average below the dwell at 1.06 c,
+    // measured from the envelope: about 0.04 + 0.3·0.06 ≈ 0.055, less what the broadband
     // kinks of the signal make the noise estimate subtract.
     assert!(
-        d.shortfall_ratio > 0.02 && d.shortfall_ratio < 0.045,
+        d.shortfall_ratio > 0.02 && d.shortfall_ratio < 0.06,
         "{}",
         d.shortfall_ratio
     );
@@ -169,14 +214,16 @@ fn a_whirl_whose_radius_dips_below_the_clearance_stays_full_rub() {
         x.push(r * th.cos());
         y.push(r * th.sin());
     }
-    let d = last(&Signal {
+    let sig = Signal {
         x,
         y,
         sample_rate: FS,
-    });
-    assert!(d.shortfall_ratio > 0.01, "{}", d.shortfall_ratio);
+    };
+    let d = last_with(&sig, &settings_without_estimator());
     assert_eq!(d.class, OrbitClass::FullRub);
     assert!((d.whirl_frequency + 170.0).abs() < bin());
+    let d = last(&sig);
+    assert_eq!(d.class, OrbitClass::FullRub);
 }
 
 #[test]
@@ -469,7 +516,9 @@ fn reset_returns_to_a_fresh_detector() {
     det.reset();
     let fresh = Detector::new(s).unwrap();
     assert_eq!(det.state(), fresh.state());
-    assert_eq!(*det.decision(), Decision::default());
+    assert_eq!(det.decision(), fresh.decision());
+    assert_eq!(det.decision().bore.radius, C);
+    assert!(!det.decision().bore.valid);
 }
 
 #[test]
@@ -506,8 +555,11 @@ fn noise_floor_of_exponential_bins_with_lines() {
 /// Share of analyses (after the debounce has had its first `hysteresis` analyses) whose
 /// class is `want`, for the full identifier and for the paper's rule.
 fn accuracy(sig: &Signal, want: OrbitClass) -> (f64, f64) {
-    let s = settings();
-    let ds = run(sig, &s);
+    accuracy_with(sig, want, &settings())
+}
+
+fn accuracy_with(sig: &Signal, want: OrbitClass, s: &Settings) -> (f64, f64) {
+    let ds = run(sig, s);
     let ds = &ds[s.hysteresis as usize..];
     let n = ds.len() as f64;
     let ok = ds.iter().filter(|d| d.class == want).count() as f64;
@@ -565,6 +617,12 @@ fn scenarios(seed: u64) -> Vec<(&'static str, Signal, OrbitClass)> {
 #[test]
 fn accuracy_under_white_noise() {
     // SNR on the per-axis power of the noise-free displacement (see synth::add_noise_snr).
+    // Floors for the identifier with the bore estimator and, separately, without it (every
+    // cue against the clearance, as before the estimator). One documented exception: at
+    // 10 dB a rotor hopping 0.08 c deep on average at the bottom of the bore, swinging as it
+    // hops, is indistinguishable from a pendulum on a bore 0.08 c smaller (the texture of the
+    // flights is below the uncertainty of the noise correction); the estimator, which may not
+    // assume the clearance exact, then follows the hops. See the crate documentation.
     for (snr, floor) in [
         (40.0, 0.99),
         (20.0, 0.99),
@@ -573,7 +631,7 @@ fn accuracy_under_white_noise() {
         (0.0, 0.0),
     ] {
         for (name, clean, want) in scenarios(1) {
-            let (mut full, mut paper) = (0.0, 0.0);
+            let (mut full, mut paper, mut off) = (0.0, 0.0, 0.0);
             let seeds = 4;
             for seed in 0..seeds {
                 let mut sig = clean.clone();
@@ -581,13 +639,198 @@ fn accuracy_under_white_noise() {
                 let (a, p) = accuracy(&sig, want);
                 full += a / seeds as f64;
                 paper += p / seeds as f64;
+                off += accuracy_with(&sig, want, &settings_without_estimator()).0 / seeds as f64;
             }
             eprintln!(
-                "SNR {snr:>4} dB {name:<14} identifier {:6.1} %  paper rule {:6.1} %",
+                "SNR {snr:>4} dB {name:<14} identifier {:6.1} %  without estimator {:6.1} %  paper rule {:6.1} %",
                 100.0 * full,
+                100.0 * off,
                 100.0 * paper
             );
-            assert!(full >= floor, "{name} at {snr} dB: {full}");
+            assert!(
+                off >= floor,
+                "{name} at {snr} dB without the estimator: {off}"
+            );
+            let exception = snr == 10.0 && name == "light bouncing";
+            assert!(full >= floor || exception, "{name} at {snr} dB: {full}");
         }
     }
+}
+
+/// The sensors' view of a signal: gains per axis, then the zero offset (both in clearances of
+/// the true bore `C`).
+fn as_installed(sig: &Signal, gx: f64, gy: f64, ox: f64, oy: f64) -> Signal {
+    Signal {
+        x: sig.x.iter().map(|x| gx * x + ox * C).collect(),
+        y: sig.y.iter().map(|y| gy * y + oy * C).collect(),
+        sample_rate: sig.sample_rate,
+    }
+}
+
+/// The estimator alone (through the detector, whose windows decide what it learns): the
+/// contact circle comes back within 2 % of the clearance.
+#[test]
+fn estimator_finds_the_circle_of_a_whirl_with_offset_gains_and_noise() {
+    for (gx, gy, ox, oy, radius, snr) in [
+        (1.0, 1.0, 0.1, -0.12, 1.0, None),
+        (1.0, 1.0, -0.15, 0.05, 1.15, None),
+        (1.0, 1.0, 0.1, 0.1, 0.85, Some(20.0)),
+        (0.95, 1.05, 0.08, -0.1, 1.0, None),
+        (1.05, 0.95, -0.1, -0.1, 1.1, Some(30.0)),
+    ] {
+        let mut sig = as_installed(&synth::full_rub(C, FS, 1.0, -300.0, radius), gx, gy, ox, oy);
+        if let Some(snr) = snr {
+            synth::add_noise_snr(&mut sig, snr, 5);
+        }
+        let det = {
+            let mut det = Detector::new(settings()).unwrap();
+            for (&x, &y) in sig.x.iter().zip(&sig.y) {
+                det.push(x, y);
+            }
+            det
+        };
+        let b = det.decision().bore;
+        let case = format!("gains {gx}/{gy} offset {ox}/{oy} radius {radius} snr {snr:?}: {b:?}");
+        assert!(b.valid && b.quality > 0.9, "{case}");
+        assert!((b.centre_x - ox * C).abs() < 0.02 * C, "{case}");
+        assert!((b.centre_y - oy * C).abs() < 0.02 * C, "{case}");
+        assert!(
+            (b.radius - 0.5 * (gx + gy) * radius * C).abs() < 0.02 * C,
+            "{case}"
+        );
+        // The local radius follows the ellipse that unequal gains make of the circle.
+        let bore = det.bore();
+        for (du, dv, g) in [
+            (1.0, 0.0, gx),
+            (0.0, 1.0, gy),
+            (-1.0, 0.0, gx),
+            (0.0, -1.0, gy),
+        ] {
+            let r = bore.local_radius(du, dv) * C;
+            assert!(
+                (r - g * radius * C).abs() < 0.02 * C,
+                "{case}: local {r:e} along ({du}, {dv})"
+            );
+        }
+        assert_eq!(det.decision().class, OrbitClass::FullRub, "{case}");
+    }
+}
+
+#[test]
+fn estimator_finds_the_circle_of_pendulum_arcs_of_30_to_60_degrees() {
+    let fp = settings().pendulum_frequency;
+    for (arc_deg, ox, oy, snr) in [
+        (30.0, 0.1, -0.1, None),
+        (45.0, -0.12, 0.08, None),
+        (60.0, 0.15, 0.0, None),
+        (60.0, 0.0, -0.15, Some(30.0)),
+        (40.0, -0.1, -0.1, Some(20.0)),
+    ] {
+        let half = f64::to_radians(arc_deg / 2.0);
+        let mut sig = as_installed(
+            &synth::pendulum(C, FS, 1.5, half.sin(), 0.9 * fp),
+            1.0,
+            1.0,
+            ox,
+            oy,
+        );
+        if let Some(snr) = snr {
+            synth::add_noise_snr(&mut sig, snr, 9);
+        }
+        let d = last(&sig);
+        let b = d.bore;
+        let case = format!("arc {arc_deg}° offset {ox}/{oy} snr {snr:?}: {b:?}");
+        assert!(b.valid, "{case}");
+        assert!((b.centre_x - ox * C).abs() < 0.02 * C, "{case}");
+        assert!((b.centre_y - oy * C).abs() < 0.02 * C, "{case}");
+        assert!((b.radius - C).abs() < 0.02 * C, "{case}");
+        assert_eq!(d.class, OrbitClass::Pendulum, "{case}");
+    }
+    // A bore larger than the prior: the arc fixes its lowest point, whatever the radius.
+    let sig = as_installed(
+        &synth::pendulum(1.15 * C, FS, 1.5, 0.4, 0.9 * fp),
+        1.0,
+        1.0,
+        0.05,
+        0.1,
+    );
+    let d = last(&sig);
+    let bottom = d.bore.centre_y - d.bore.radius;
+    assert!((bottom - (0.1 - 1.15) * C).abs() < 0.02 * C, "{:?}", d.bore);
+    assert_eq!(d.class, OrbitClass::Pendulum);
+}
+
+/// A bouncing rotor shows the bore only at its impacts: the envelope gives the lowest point of
+/// the bore (where a dropped rotor hits) within 2 % of the clearance. Its radius, from an arc of
+/// impacts at the bottom sampled between impacts, is known to about 10 % (the sampled points
+/// nearest an impact lie inside the wall, and the arc's curvature is weak); see the crate
+/// documentation.
+#[test]
+fn estimator_finds_the_envelope_of_bouncing() {
+    for (ox, oy, snr) in [(0.1, -0.1, None), (-0.12, 0.06, Some(40.0))] {
+        let mut sig = as_installed(&synth::bouncing(C, FS, 2.0, 1.0, 3), 1.0, 1.0, ox, oy);
+        if let Some(snr) = snr {
+            synth::add_noise_snr(&mut sig, snr, 4);
+        }
+        let d = last(&sig);
+        let b = d.bore;
+        let case = format!("offset {ox}/{oy} snr {snr:?}: {b:?}");
+        assert!(b.valid, "{case}");
+        assert!(
+            (b.centre_y - b.radius - (oy - 1.0) * C).abs() < 0.02 * C,
+            "{case}"
+        );
+        assert!((b.centre_x - ox * C).abs() < 0.03 * C, "{case}");
+        assert!((b.radius - C).abs() < 0.1 * C, "{case}");
+        assert_eq!(d.class, OrbitClass::RubBouncing, "{case}");
+    }
+}
+
+#[test]
+fn estimator_claims_nothing_for_a_levitated_or_centred_rotor() {
+    for sig in [
+        synth::levitated(C, FS, 1.0, 0.1, 200.0),
+        synth::levitated(C, FS, 1.0, 0.0, 0.0),
+        as_installed(
+            &synth::levitated(C, FS, 1.0, 0.05, 150.0),
+            1.0,
+            1.0,
+            0.12,
+            -0.1,
+        ),
+    ] {
+        let d = last(&sig);
+        assert!(!d.bore.valid, "{:?}", d.bore);
+        assert_eq!(d.bore.quality, 0.0);
+        assert_eq!(
+            (d.bore.centre_x, d.bore.centre_y, d.bore.radius),
+            (0.0, 0.0, C)
+        );
+        assert_eq!(d.class, OrbitClass::NoTouchdown);
+    }
+}
+
+/// What a long pendulum phase does to what a full rub measured: the top of the circle stays.
+#[test]
+fn a_long_pendulum_does_not_forget_the_full_rub() {
+    let fp = settings().pendulum_frequency;
+    let (ox, oy) = (0.1, -0.08);
+    let sig = as_installed(
+        &synth::full_rub(C, FS, 0.5, -300.0, 1.1).then(&synth::pendulum(
+            1.1 * C,
+            FS,
+            5.0,
+            0.3,
+            0.9 * fp,
+        )),
+        1.0,
+        1.0,
+        ox,
+        oy,
+    );
+    let d = last(&sig);
+    assert!(d.bore.quality > 0.9, "{:?}", d.bore);
+    assert!((d.bore.radius - 1.1 * C).abs() < 0.02 * C, "{:?}", d.bore);
+    assert!((d.bore.centre_y - oy * C).abs() < 0.02 * C, "{:?}", d.bore);
+    assert_eq!(d.class, OrbitClass::Pendulum);
 }

@@ -196,3 +196,109 @@ fn instances_on_threads_match_a_serial_run() {
     let parallel: Vec<_> = threads.into_iter().map(|t| t.join().unwrap()).collect();
     assert_eq!(serial, parallel);
 }
+
+/// The bore estimate through the C API: a whirl round a bore 10 % larger than the clearance
+/// parameter, seen by sensors zeroed 0.1 c off its centre. The estimate is reported, the FMU
+/// state carries it exactly (set and deserialized), and Reset returns to the prior.
+#[test]
+fn bore_estimate_is_reported_and_carried_by_the_fmu_state() {
+    let (ox, oy, r) = (0.1 * C, -0.1 * C, 1.1 * C);
+    let feed = |f: &Fmu, from: usize, to: usize, out: &mut Vec<u64>| {
+        for k in from..to {
+            let t = k as f64 / FS;
+            let a = -2.0 * std::f64::consts::PI * 300.0 * t;
+            assert_eq!(
+                f.set_real(&[vr::X, vr::Y], &[ox + r * a.cos(), oy + r * a.sin()]),
+                OK
+            );
+            assert_eq!(f.do_step(t, 1.0 / FS), OK, "{:?}", f.last_message());
+            let b = f
+                .get_real(&[
+                    vr::BORE_CENTRE_X,
+                    vr::BORE_CENTRE_Y,
+                    vr::BORE_RADIUS,
+                    vr::BORE_QUALITY,
+                ])
+                .unwrap();
+            out.extend(b.iter().map(|v| v.to_bits()));
+        }
+    };
+    let f = instance();
+    assert_eq!(
+        f.initialize(0.0, None, &[(vr::CLEARANCE, C), (vr::SAMPLE_RATE, FS)]),
+        OK
+    );
+    let prior = f
+        .get_real(&[vr::BORE_CENTRE_X, vr::BORE_CENTRE_Y, vr::BORE_RADIUS])
+        .unwrap();
+    assert_eq!(prior, vec![0.0, 0.0, C]);
+    assert_eq!(f.get_boolean(&[vr::BORE_VALID]).unwrap(), vec![false]);
+    let mut warmup = Vec::new();
+    feed(&f, 0, 3000, &mut warmup);
+    let b = f
+        .get_real(&[vr::BORE_CENTRE_X, vr::BORE_CENTRE_Y, vr::BORE_RADIUS])
+        .unwrap();
+    assert!(
+        (b[0] - ox).abs() < 0.02 * C && (b[1] - oy).abs() < 0.02 * C,
+        "{b:?}"
+    );
+    assert!((b[2] - r).abs() < 0.02 * C, "{b:?}");
+    assert_eq!(f.get_boolean(&[vr::BORE_VALID]).unwrap(), vec![true]);
+    assert_eq!(f.get_integer(&[vr::ORBIT_CLASS]).unwrap(), vec![3]);
+    let rho = f.get_real(&[vr::MEAN_RADIUS_RATIO]).unwrap()[0];
+    assert!(
+        (rho - 1.0).abs() < 0.01,
+        "mean radius against the estimate {rho}"
+    );
+
+    let s = f.get_fmu_state(None).unwrap();
+    let bytes = f.serialize_fmu_state(s).unwrap();
+    let mut first = Vec::new();
+    feed(&f, 3000, 4000, &mut first);
+    assert_eq!(f.set_fmu_state(s), OK);
+    let mut again = Vec::new();
+    feed(&f, 3000, 4000, &mut again);
+    assert_eq!(again, first, "restored with fmi2SetFMUstate");
+    let g = instance();
+    let d = g.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(g.set_fmu_state(d), OK);
+    let mut other = Vec::new();
+    feed(&g, 3000, 4000, &mut other);
+    assert_eq!(other, first, "deserialized in another instance");
+
+    assert_eq!(f.reset(), OK);
+    assert_eq!(
+        f.initialize(0.0, None, &[(vr::CLEARANCE, C), (vr::SAMPLE_RATE, FS)]),
+        OK
+    );
+    assert_eq!(
+        f.get_real(&[vr::BORE_CENTRE_X, vr::BORE_CENTRE_Y, vr::BORE_RADIUS])
+            .unwrap(),
+        prior
+    );
+    assert_eq!(f.get_boolean(&[vr::BORE_VALID]).unwrap(), vec![false]);
+}
+
+/// With bore_estimation = false the cues are measured against the clearance and the sensor
+/// zero: the same offset whirl is then not centred, and its radius is 1.1.
+#[test]
+fn without_the_estimator_the_cues_use_the_clearance() {
+    let f = instance();
+    assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+    assert_eq!(f.set_real(&[vr::CLEARANCE, vr::SAMPLE_RATE], &[C, FS]), OK);
+    assert_eq!(f.set_boolean(&[vr::BORE_ESTIMATION], &[false]), OK);
+    assert_eq!(f.enter_initialization_mode(), OK);
+    assert_eq!(f.exit_initialization_mode(), OK);
+    for k in 0..3000 {
+        let t = k as f64 / FS;
+        let a = -2.0 * std::f64::consts::PI * 300.0 * t;
+        f.set_real(&[vr::X, vr::Y], &[1.1 * C * a.cos(), 1.1 * C * a.sin()]);
+        assert_eq!(f.do_step(t, 1.0 / FS), OK);
+    }
+    let rho = f
+        .get_real(&[vr::MEAN_RADIUS_RATIO, vr::BORE_RADIUS])
+        .unwrap();
+    assert!((rho[0] - 1.1).abs() < 0.01, "{rho:?}");
+    assert_eq!(rho[1], C);
+    assert_eq!(f.get_boolean(&[vr::BORE_VALID]).unwrap(), vec![false]);
+}

@@ -89,6 +89,18 @@ def test_reduced_validation_study(tmp_path):
     for lim in summary["limits"]:
         print(f"  documented limit: {lim['scenario']} at {lim['snr']} dB")
 
-    # The one claim asserted: the perfect installation, noise-free.
+    # The claims asserted: the perfect installation, noise-free; and every imperfection of the
+    # quick set, noise-free and at 20 dB, at least 99 % with the estimator, apart from the limits
+    # the document records and one known one: runout as large as micro_bouncing's flights
+    # (0.05 c against 0.03 c) hides them (crate orbit-id, module bore).
     low = {n: acc for n, acc in summary["clean"].items() if acc < 0.99 and (n, None) not in limited}
     assert not low, f"perfect installation, noise-free, below 99 %: {low}"
+    low = []
+    for snr in rob["snrs"]:
+        snr_value = None if snr == "clean" else int(snr)
+        for cond, cells in rob["cells"][snr].items():
+            for n, cell in cells.items():
+                hidden_by_runout = n == "micro_bouncing" and ("runout" in cond or "combined" in cond)
+                if cell["on"] < 0.99 and (n, snr_value) not in limited and not hidden_by_runout:
+                    low.append((snr, cond, n, cell["on"]))
+    assert not low, f"imperfections below 99 % with the estimator: {low}"

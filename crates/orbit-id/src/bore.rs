@@ -158,6 +158,23 @@ pub struct CircleFit {
 }
 
 impl Moments {
+    /// Adds the point `(u, v)` with weight 1.
+    #[inline]
+    pub fn add_unit(&mut self, u: f64, v: f64) {
+        let (uu, vv) = (u * u, v * v);
+        let q = uu + vv;
+        self.n += 1.0;
+        self.u += u;
+        self.v += v;
+        self.uu += uu;
+        self.vv += vv;
+        self.uv += u * v;
+        self.uq += u * q;
+        self.vq += v * q;
+        self.q += q;
+        self.qq += q * q;
+    }
+
     /// Adds the point `(u, v)` with weight `w`.
     #[inline]
     pub fn add(&mut self, u: f64, v: f64, w: f64) {
@@ -369,18 +386,16 @@ pub fn sector_angle(k: usize) -> f64 {
     v.atan2(u)
 }
 
-/// The accumulated contact points of one sector: weight in samples, inverse-variance weight,
-/// and the inverse-variance weighted sums of the positions.
+/// The accumulated contact points of one sector.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Sector {
+    /// Weight in samples (decayed like the rest).
     pub n: f64,
-    pub info: f64,
-    pub su: f64,
-    pub sv: f64,
     /// Σ w·s²: the weighted noise variance of the points.
     pub ss: f64,
-    /// Moments of the points (weights w), the noise taken out: what the circle fit uses, so
-    /// that noisy points binned by their own direction do not bias it.
+    /// Moments of the points with their inverse-variance weights `w` (`m.n` is Σw), the noise
+    /// taken out: what the circle fit uses, so that noisy points binned by their own
+    /// direction do not bias it.
     pub m: Moments,
     /// The outermost sample seen in the sector (clearances), the reference of the envelope;
     /// (0, 0) before any.
@@ -392,16 +407,20 @@ impl Sector {
     /// Multiplies every sum (not the envelope point) by `f`.
     pub fn scale(&mut self, f: f64) {
         self.n *= f;
-        self.info *= f;
-        self.su *= f;
-        self.sv *= f;
         self.ss *= f;
         self.m.scale(f);
     }
 
     /// Mean position of the sector's contact points.
     pub fn mean(&self) -> (f64, f64) {
-        (self.su / self.info, self.sv / self.info)
+        (self.m.u / self.m.n, self.m.v / self.m.n)
+    }
+
+    /// Adds a point of unit weight (the weight is applied when the sector is merged).
+    #[inline]
+    fn add(&mut self, u: f64, v: f64) {
+        self.n += 1.0;
+        self.m.add_unit(u, v);
     }
 }
 
@@ -497,13 +516,11 @@ impl BoreState {
             ));
         }
         let finite = self.sectors.iter().all(|s| {
-            [
-                s.n, s.info, s.su, s.sv, s.ss, s.eu, s.ev, s.m.n, s.m.q, s.m.qq,
-            ]
-            .iter()
-            .all(|v| v.is_finite())
+            [s.n, s.ss, s.eu, s.ev, s.m.n, s.m.u, s.m.v, s.m.q, s.m.qq]
+                .iter()
+                .all(|v| v.is_finite())
                 && s.n >= 0.0
-                && s.info >= 0.0
+                && s.m.n >= 0.0
         });
         if !finite || !self.local.iter().all(|r| r.is_finite() && *r > 0.0) {
             return Err("non-finite or negative value in the bore map".into());
@@ -614,14 +631,7 @@ impl BoreState {
                     if !(r_min2..=r_max2).contains(&r2) {
                         continue;
                     }
-                    let k = sector_of(du, dv);
-                    let sec = &mut scratch.new[k];
-                    sec.n += 1.0;
-                    sec.info += w;
-                    sec.su += w * u;
-                    sec.sv += w * v;
-                    sec.ss += w * s * s;
-                    sec.m.add(u, v, w);
+                    scratch.new[sector_of(du, dv)].add(u, v);
                 }
             }
             Update::Envelope => {
@@ -674,13 +684,7 @@ impl BoreState {
                         .max(self.local[k] - ENVELOPE_REACH - 3.0 * s)
                         .max(0.0);
                     if r2 >= lim * lim {
-                        let sec = &mut scratch.new[k];
-                        sec.n += 1.0;
-                        sec.info += w;
-                        sec.su += w * u;
-                        sec.sv += w * v;
-                        sec.ss += w * s * s;
-                        sec.m.add(u, v, w);
+                        scratch.new[k].add(u, v);
                     }
                 }
             }
@@ -697,12 +701,12 @@ impl BoreState {
             } else {
                 SECTOR_DECAY
             });
+            // The unit-weight sums of the new points, weighted by w and the noise taken out.
+            let mut m = new.m;
+            m.scale(w);
             old.n += new.n;
-            old.info += new.info;
-            old.su += new.su;
-            old.sv += new.sv;
-            old.ss += new.ss;
-            old.m.merge(&new.m.without_noise(s * s));
+            old.ss += m.n * s * s;
+            old.m.merge(&m.without_noise(s * s));
         }
         changed
     }
@@ -723,7 +727,7 @@ impl BoreState {
         for sec in &self.sectors {
             if sec.n >= MIN_SECTOR_SAMPLES {
                 let mut sm = sec.m;
-                sm.scale((cap / sec.info).min(1.0));
+                sm.scale((cap / sec.m.n).min(1.0));
                 data.merge(&sm);
                 observed += 1;
             }
@@ -766,13 +770,14 @@ impl BoreState {
                 let sm = &sec.m;
                 let (cu, cv) = (self.cu, self.cv);
                 let r2 = (sm.q - 2.0 * cu * sm.u - 2.0 * cv * sm.v) / sm.n + cu * cu + cv * cv;
-                let noise2 = sec.ss / sec.info;
+                let noise2 = sec.ss / sec.m.n;
                 let clean = 1.0 / (1.0 + noise2 / (LOCAL_NOISE * LOCAL_NOISE));
                 (self.radius + clean * (r2.max(0.0).sqrt() - self.radius)).clamp(lo, hi)
             } else {
                 self.radius
             };
-            moved = moved.max((r - *loc).abs());
+            // Local radii count for half: they follow every visit's noise.
+            moved = moved.max(0.5 * (r - *loc).abs());
             *loc = r;
         }
         self.quality = coverage;

@@ -332,7 +332,7 @@ impl core::fmt::Debug for Detector {
 }
 
 /// Serialisation format version of [`Detector`].
-pub const SNAPSHOT_FORMAT: u32 = 1;
+pub const SNAPSHOT_FORMAT: u32 = 2;
 
 #[derive(Serialize)]
 struct SnapshotRef<'a> {
@@ -773,6 +773,9 @@ impl Detector {
                 start,
                 len,
                 moments: block_moments(&st.xs, &st.ys, start, len, inv_c),
+                r0: ring_points(&st.xs, &st.ys, start, len, inv_c)
+                    .map(|(u, v)| (u * u + v * v).sqrt())
+                    .sum(),
                 ..Block::default()
             };
             if st.block_count < cap {
@@ -838,12 +841,12 @@ impl Detector {
                 blk.ratio2 = g.ratio2;
                 blk.short = g.short;
                 blk.at_envelope = g.at_envelope;
-                blk.r0 = g.r0;
             }
         };
-        update(st, st.block_count - new_blocks);
+        // The spread against the map from the older blocks (measured against the current or a
+        // recent geometry); the new ones are measured once, after the fit.
         let (mut n, mut t1, mut t2) = (0.0, 0.0, 0.0);
-        for i in 0..st.block_count {
+        for i in 0..st.block_count - new_blocks {
             let b = &st.blocks[(st.block_head + i) % cap];
             n += b.len as f64;
             t1 += b.ratio;
@@ -851,8 +854,12 @@ impl Detector {
         }
         let radius = st.bore.radius();
         let (sb, ab) = (sn / radius, runout / radius);
-        let var_t = t2 / n - (t1 / n) * (t1 / n) - sb * sb - 0.5 * ab * ab;
-        let texture = texture.min(var_t.max(0.0).sqrt() * radius);
+        let texture = if n > 0.0 {
+            let var_t = t2 / n - (t1 / n) * (t1 / n) - sb * sb - 0.5 * ab * ab;
+            texture.min(var_t.max(0.0).sqrt() * radius)
+        } else {
+            texture
+        };
 
         // The bore geometry.
         if s.bore_estimation {
@@ -860,10 +867,11 @@ impl Detector {
             if mode == Update::Contact && sn > TEXTURE_RELIABLE_NOISE && !coherent {
                 mode = Update::None;
             }
+            let mut changed = false;
             for i in st.block_count - new_blocks..st.block_count {
                 let b = st.blocks[(st.block_head + i) % cap];
                 let points = ring_points(&st.xs, &st.ys, b.start, b.len, inv_c);
-                st.bore.learn(
+                changed |= st.bore.learn(
                     points,
                     mode,
                     sn,
@@ -872,11 +880,15 @@ impl Detector {
                     &mut self.engine.bore,
                 );
             }
-            if st.bore.fit(s.bore_tolerance) > RESCAN_MOVE {
+            // The new blocks are measured against the refitted geometry; the older ones keep
+            // the sums against the geometry they were measured with unless it moved appreciably.
+            if changed && st.bore.fit(s.bore_tolerance) > RESCAN_MOVE {
                 update(st, 0);
             } else {
                 update(st, st.block_count - new_blocks);
             }
+        } else {
+            update(st, st.block_count - new_blocks);
         }
         texture
     }
@@ -969,7 +981,7 @@ const TEXTURE_BOUNCE: f64 = 0.04;
 const TEXTURE_BOUNCE_NOISE: f64 = 0.15;
 
 /// Moves of the geometry (clearances) beyond which every block's geometry sums are recomputed.
-const RESCAN_MOVE: f64 = 0.002;
+const RESCAN_MOVE: f64 = 0.01;
 
 /// The spectral cues of one analysis.
 struct Spectral {
@@ -1140,13 +1152,13 @@ fn ring_points<'a>(
 fn block_moments(xs: &[f64], ys: &[f64], start: usize, len: usize, inv_c: f64) -> Moments {
     let mut m = Moments::default();
     for (u, v) in ring_points(xs, ys, start, len, inv_c) {
-        m.add(u, v, 1.0);
+        m.add_unit(u, v);
     }
     m
 }
 
-/// A block's sums against the bore: Σ r/R_local, Σ max(0, 1 − r/R_local), the count within
-/// `band` of the envelope, and Σ r about the sensor zero (all in clearances).
+/// A block's sums against the bore: Σ r/R_local, Σ (r/R_local)², Σ max(0, 1 − r/R_local) and
+/// the count within `band` of the envelope.
 fn block_geometry(
     xs: &[f64],
     ys: &[f64],
@@ -1157,9 +1169,8 @@ fn block_geometry(
     band: f64,
 ) -> BlockGeometry {
     let (cu, cv) = bore.centre();
-    let (mut ratio, mut ratio2, mut short, mut env, mut r0) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut ratio, mut ratio2, mut short, mut env) = (0.0, 0.0, 0.0, 0.0);
     for (u, v) in ring_points(xs, ys, start, len, inv_c) {
-        r0 += (u * u + v * v).sqrt();
         let (du, dv) = (u - cu, v - cv);
         let r = (du * du + dv * dv).sqrt();
         let t = if r > 0.0 {
@@ -1177,7 +1188,6 @@ fn block_geometry(
         ratio2,
         short,
         at_envelope: env,
-        r0,
     }
 }
 
@@ -1187,7 +1197,6 @@ struct BlockGeometry {
     ratio2: f64,
     short: f64,
     at_envelope: f64,
-    r0: f64,
 }
 
 /// Copies one contiguous part of the ring into the FFT buffer, mean removed and tapered.
@@ -1197,7 +1206,6 @@ fn copy_tapered(xs: &[f64], ys: &[f64], taper: &[f64], out: &mut [Complex64], mx
         *b = Complex64::new((x - mx) * w, (y - my) * w);
     }
 }
-
 
 /// Signed distance of the shortfall above its threshold, scaled to the width of the radius
 /// margin (the shortfall threshold is half as wide): > 0 bouncing.

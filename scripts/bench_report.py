@@ -332,12 +332,15 @@ def main() -> int:
     w(f"| NumPy streaming (`push(x, y)` per sample, running sums, FFT per hop) | {fmt_ns(s_ns)} | "
       f"{ident['numpy']['streaming_s'] * 1e3:.0f} ms |")
     w("")
-    w(f"Same decisions: of {agv['rust']} analyses, the vectorised port reports the same class in "
+    w(f"Decisions: the NumPy ports implement the identifier as it was before the bore estimator (every cue "
+      f"measured against the clearance and the sensor zero), so they measure the cost of that algorithm, "
+      f"not of the estimator; of {agv['rust']} analyses, the vectorised port reports the same class in "
       f"{agv['same_class']}, the same raw class in {agv['same_raw_class']} and the same paper-rule class in "
       f"{agv['same_paper_class']} (streaming: {ags['same_class']}, {ags['same_raw_class']}, {ags['same_paper_class']}); "
       f"largest differences |Δρ| {max(agv['max_abs_d_rho'], ags['max_abs_d_rho']):.1e}, |Δf_x| "
       f"{max(agv['max_abs_d_fx_hz'], ags['max_abs_d_fx_hz']):.1e} Hz, |Δf_z| {max(agv['max_abs_d_fz_hz'], ags['max_abs_d_fz_hz']):.1e} Hz "
-      "(rounding). The NumPy FFT is a complex FFT of `z = x + i·y`, as in the Rust code (one transform "
+      "(the frequencies agree to rounding; the radius ratios and classes differ where the estimator's geometry "
+      "differs from the clearance). The NumPy FFT is a complex FFT of `z = x + i·y`, as in the Rust code (one transform "
       "gives the spectra of `z` and of `x`).")
     w("")
     sp = ident["numpy"]["streaming_profile"]

@@ -981,7 +981,7 @@ const TEXTURE_BOUNCE: f64 = 0.04;
 const TEXTURE_BOUNCE_NOISE: f64 = 0.15;
 
 /// Moves of the geometry (clearances) beyond which every block's geometry sums are recomputed.
-const RESCAN_MOVE: f64 = 0.01;
+const RESCAN_MOVE: f64 = 0.002;
 
 /// The spectral cues of one analysis.
 struct Spectral {

@@ -688,7 +688,7 @@ impl BoreState {
                     }
                 }
             }
-            Update::None => unreachable!(),
+            Update::None => return false,
         }
         let mut changed = false;
         for (old, new) in self.sectors.iter_mut().zip(scratch.new.iter()) {

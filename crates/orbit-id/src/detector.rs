@@ -1026,10 +1026,10 @@ fn envelope_band(sn: f64) -> f64 {
 /// Band of the envelope share without noise, 1.
 const ENVELOPE_SHARE_BAND: f64 = 0.01;
 
-/// How the new samples of this analysis may teach the bore estimator. A window whose own
-/// circle fit is smooth (texture at most [`bore::CONTACT_TEXTURE`] in clearances), whose samples
-/// are at a plausible wall and whose circle, if the arc is long enough to tell its radius, is
-/// plausible, is in permanent contact; else, at low noise, its envelope counts; else nothing.
+/// How the new samples of this analysis may teach the bore estimator. A window at a plausible
+/// wall whose texture is smooth (at most [`crate::bore::CONTACT_TEXTURE`] clearances, or
+/// [`LONG_ARC_TEXTURE`] when it covers most of the circle, plus allowances for the noise and
+/// the runout) is in permanent contact; else, at low noise, its envelope counts; else nothing.
 fn learning_mode(
     fit: Option<&crate::bore::CircleFit>,
     texture: f64,

@@ -83,25 +83,36 @@ fn every_reference_scenario_agrees_with_the_truth() {
     assert!(failures.is_empty(), "below the floors: {failures:?}");
 }
 
-/// An installation: the clearance parameter off by a factor, the sensor zero offset, the gains
-/// and the runout (lengths in clearances of the scenario).
+/// An installation: the clearance parameter off by a factor, the sensor zero offset, the gains,
+/// the runout and the wear (lengths in clearances of the scenario).
 struct Installation {
     name: &'static str,
     clearance_factor: f64,
     offset: (f64, f64),
     gains: (f64, f64),
     runout: f64,
+    /// TDB wear, clearances: the bore is larger than the identifier is told.
+    wear: f64,
 }
 
 const OFF: f64 = 0.106_066_017_178_006_11; // 0.15 / √2
 
-const INSTALLATIONS: [Installation; 9] = [
+const INSTALLATIONS: [Installation; 10] = [
+    Installation {
+        name: "wear 0.2 c",
+        clearance_factor: 1.0,
+        offset: (0.0, 0.0),
+        gains: (1.0, 1.0),
+        runout: 0.0,
+        wear: 0.2,
+    },
     Installation {
         name: "clearance -20 %",
         clearance_factor: 0.8,
         offset: (0.0, 0.0),
         gains: (1.0, 1.0),
         runout: 0.0,
+        wear: 0.0,
     },
     Installation {
         name: "clearance +20 %",
@@ -109,6 +120,7 @@ const INSTALLATIONS: [Installation; 9] = [
         offset: (0.0, 0.0),
         gains: (1.0, 1.0),
         runout: 0.0,
+        wear: 0.0,
     },
     Installation {
         name: "offset 0.15 c at 45°",
@@ -116,6 +128,7 @@ const INSTALLATIONS: [Installation; 9] = [
         offset: (OFF, OFF),
         gains: (1.0, 1.0),
         runout: 0.0,
+        wear: 0.0,
     },
     Installation {
         name: "offset 0.15 c at 225°",
@@ -123,6 +136,7 @@ const INSTALLATIONS: [Installation; 9] = [
         offset: (-OFF, -OFF),
         gains: (1.0, 1.0),
         runout: 0.0,
+        wear: 0.0,
     },
     Installation {
         name: "gains 0.9/1.1",
@@ -130,6 +144,7 @@ const INSTALLATIONS: [Installation; 9] = [
         offset: (0.0, 0.0),
         gains: (0.9, 1.1),
         runout: 0.0,
+        wear: 0.0,
     },
     Installation {
         name: "gains 1.1/0.9",
@@ -137,6 +152,7 @@ const INSTALLATIONS: [Installation; 9] = [
         offset: (0.0, 0.0),
         gains: (1.1, 0.9),
         runout: 0.0,
+        wear: 0.0,
     },
     Installation {
         name: "runout 0.05 c",
@@ -144,6 +160,7 @@ const INSTALLATIONS: [Installation; 9] = [
         offset: (0.0, 0.0),
         gains: (1.0, 1.0),
         runout: 0.05,
+        wear: 0.0,
     },
     Installation {
         name: "all, clearance -20 %, offset at 45°",
@@ -151,6 +168,7 @@ const INSTALLATIONS: [Installation; 9] = [
         offset: (OFF, OFF),
         gains: (0.9, 1.1),
         runout: 0.05,
+        wear: 0.0,
     },
     Installation {
         name: "all, clearance +20 %, offset at 135°",
@@ -158,6 +176,7 @@ const INSTALLATIONS: [Installation; 9] = [
         offset: (-OFF, OFF),
         gains: (0.9, 1.1),
         runout: 0.05,
+        wear: 0.0,
     },
 ];
 
@@ -181,6 +200,7 @@ fn every_reference_scenario_agrees_under_installation_imperfections() {
             p.sensor_gain_x = inst.gains.0;
             p.sensor_gain_y = inst.gains.1;
             p.sensor_runout = inst.runout * c;
+            p.clearance_wear = inst.wear * c;
             let s = score_installed(&name, &p, inst.clearance_factor);
             println!(
                 "{name} / {}: {:.1} % away from truth changes",

@@ -158,23 +158,6 @@ pub struct CircleFit {
 }
 
 impl Moments {
-    /// Adds the point `(u, v)` with weight 1.
-    #[inline]
-    pub fn add_unit(&mut self, u: f64, v: f64) {
-        let (uu, vv) = (u * u, v * v);
-        let q = uu + vv;
-        self.n += 1.0;
-        self.u += u;
-        self.v += v;
-        self.uu += uu;
-        self.vv += vv;
-        self.uv += u * v;
-        self.uq += u * q;
-        self.vq += v * q;
-        self.q += q;
-        self.qq += q * q;
-    }
-
     /// Adds the point `(u, v)` with weight `w`.
     #[inline]
     pub fn add(&mut self, u: f64, v: f64, w: f64) {
@@ -217,6 +200,11 @@ impl Moments {
         self.vq += o.vq;
         self.q += o.q;
         self.qq += o.qq;
+    }
+
+    /// Mean squared distance of the points from `(cu, cv)`.
+    pub fn mean_square_distance(&self, cu: f64, cv: f64) -> f64 {
+        (self.q - 2.0 * cu * self.u - 2.0 * cv * self.v) / self.n + cu * cu + cv * cv
     }
 
     /// The moments of the noise-free points, for white noise of variance `s2` per axis
@@ -345,22 +333,9 @@ impl Moments {
 /// Gauss–Newton iterations of the fixed-radius circle fit.
 const FIXED_RADIUS_ITERATIONS: usize = 8;
 
-/// The index of the sector of the direction `(du, dv)` (not both zero): sectors of equal
-/// "diamond angle" `d ∈ [0, 4)` (0 at +u, 1 at +v, 2 at −u, 3 at −v), a monotonic function of
-/// the angle that needs one division instead of an `atan2`.
-#[inline]
-pub fn sector_of(du: f64, dv: f64) -> usize {
-    let p = dv / (du.abs() + dv.abs());
-    let d = if du >= 0.0 {
-        if dv >= 0.0 { p } else { 4.0 + p }
-    } else {
-        2.0 - p
-    };
-    ((d * (SECTORS as f64 / 4.0)) as usize).min(SECTORS - 1)
-}
-
 /// The position of the direction `(du, dv)` (not both zero) in sector units, `[0, SECTORS)`:
-/// the integer part is the sector, see [`sector_of`].
+/// sectors of equal "diamond angle" `d ∈ [0, 4)` (0 at +u, 1 at +v, 2 at −u, 3 at −v), a
+/// monotonic function of the angle that needs one division instead of an `atan2`.
 #[inline]
 pub fn sector_position(du: f64, dv: f64) -> f64 {
     let p = dv / (du.abs() + dv.abs());
@@ -372,18 +347,11 @@ pub fn sector_position(du: f64, dv: f64) -> f64 {
     d * (SECTORS as f64 / 4.0)
 }
 
-/// The direction at the middle of sector `k`, rad.
-pub fn sector_angle(k: usize) -> f64 {
-    let d = (k as f64 + 0.5) * 4.0 / SECTORS as f64;
-    // Inverse of the diamond angle.
-    let (q, p) = (d.floor(), d - d.floor());
-    let (u, v) = match q as i32 {
-        0 => (1.0 - p, p),
-        1 => (-p, 1.0 - p),
-        2 => (p - 1.0, -p),
-        _ => (p, p - 1.0),
-    };
-    v.atan2(u)
+/// The index of the sector of the direction `(du, dv)` (not both zero): the integer part of
+/// [`sector_position`].
+#[inline]
+pub fn sector_of(du: f64, dv: f64) -> usize {
+    (sector_position(du, dv) as usize).min(SECTORS - 1)
 }
 
 /// The accumulated contact points of one sector.
@@ -411,16 +379,16 @@ impl Sector {
         self.m.scale(f);
     }
 
-    /// Mean position of the sector's contact points.
-    pub fn mean(&self) -> (f64, f64) {
-        (self.m.u / self.m.n, self.m.v / self.m.n)
+    /// Whether the sector holds enough points to count in the fit.
+    fn observed(&self) -> bool {
+        self.n >= MIN_SECTOR_SAMPLES
     }
 
     /// Adds a point of unit weight (the weight is applied when the sector is merged).
     #[inline]
     fn add(&mut self, u: f64, v: f64) {
         self.n += 1.0;
-        self.m.add_unit(u, v);
+        self.m.add(u, v, 1.0);
     }
 }
 
@@ -440,7 +408,7 @@ pub enum Update {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BoreState {
     sectors: Vec<Sector>,
-    /// Distance from the centre to the mean contact point of each sector, or the radius.
+    /// The local radius of each sector (see [`BoreState::fit`]), or the radius.
     local: Vec<f64>,
     cu: f64,
     cv: f64,
@@ -483,13 +451,22 @@ impl Default for BoreState {
 pub struct BoreScratch {
     new: Vec<Sector>,
     rmax: Vec<f64>,
+    /// The moments of the prior's pseudo points (constant).
+    prior: Moments,
 }
 
 impl Default for BoreScratch {
     fn default() -> Self {
+        let mut prior = Moments::default();
+        let wp = 1.0 / (PRIOR_STD * PRIOR_STD);
+        for i in 0..PRIOR_POINTS {
+            let a = core::f64::consts::TAU * i as f64 / PRIOR_POINTS as f64;
+            prior.add(a.cos(), a.sin(), wp);
+        }
         BoreScratch {
             new: vec![Sector::default(); SECTORS],
             rmax: vec![0.0; SECTORS],
+            prior,
         }
     }
 }
@@ -548,16 +525,6 @@ impl BoreState {
         self.radius
     }
 
-    /// Fraction of the circle covered by contact points.
-    pub fn quality(&self) -> f64 {
-        self.quality
-    }
-
-    /// Whether the estimate rests on enough contact points.
-    pub fn valid(&self) -> bool {
-        self.valid
-    }
-
     /// The local radius (clearances) of the direction `(du, dv)` from the centre: linear
     /// between the radii of the two nearest sector middles, so that a smooth non-circular
     /// contact curve (an ellipse from unequal gains) is followed within a sector too.
@@ -569,16 +536,6 @@ impl BoreState {
         let k0 = (fl as isize).rem_euclid(SECTORS as isize) as usize;
         let k1 = if k0 + 1 == SECTORS { 0 } else { k0 + 1 };
         self.local[k0] + f * (self.local[k1] - self.local[k0])
-    }
-
-    /// The contact points per sector.
-    pub fn sectors(&self) -> &[Sector] {
-        &self.sectors
-    }
-
-    /// The local radii per sector.
-    pub fn local_radii(&self) -> &[f64] {
-        &self.local
     }
 
     /// The estimate in metres for a prior clearance `c0`.
@@ -621,17 +578,22 @@ impl BoreState {
         let r_min2 = r_min * r_min;
         let r_max = 1.0 + tolerance + 4.0 * s;
         let r_max2 = r_max * r_max;
+        // The sector and squared distance from the centre of a sample at a plausible wall.
+        let at_wall = |u: f64, v: f64| {
+            let (du, dv) = (u - cu, v - cv);
+            let r2 = du * du + dv * dv;
+            (r_min2..=r_max2)
+                .contains(&r2)
+                .then(|| (sector_of(du, dv), r2))
+        };
         scratch.new.fill(Sector::default());
         let w = 1.0 / (s * s + NOISE_FLOOR * NOISE_FLOOR);
         match mode {
             Update::Contact => {
                 for (u, v) in points {
-                    let (du, dv) = (u - cu, v - cv);
-                    let r2 = du * du + dv * dv;
-                    if !(r_min2..=r_max2).contains(&r2) {
-                        continue;
+                    if let Some((k, _)) = at_wall(u, v) {
+                        scratch.new[k].add(u, v);
                     }
-                    scratch.new[sector_of(du, dv)].add(u, v);
                 }
             }
             Update::Envelope => {
@@ -640,12 +602,9 @@ impl BoreState {
                 scratch.rmax.fill(0.0);
                 let mut far = [(0.0f64, 0.0f64); SECTORS];
                 for (u, v) in points.clone() {
-                    let (du, dv) = (u - cu, v - cv);
-                    let r2 = du * du + dv * dv;
-                    if !(r_min2..=r_max2).contains(&r2) {
+                    let Some((k, r2)) = at_wall(u, v) else {
                         continue;
-                    }
-                    let k = sector_of(du, dv);
+                    };
                     if r2 > scratch.rmax[k] {
                         scratch.rmax[k] = r2;
                         far[k] = (u, v);
@@ -674,12 +633,9 @@ impl BoreState {
                 }
                 let band = ENVELOPE_BAND + 3.0 * s + 2.0 * runout;
                 for (u, v) in points {
-                    let (du, dv) = (u - cu, v - cv);
-                    let r2 = du * du + dv * dv;
-                    if !(r_min2..=r_max2).contains(&r2) {
+                    let Some((k, r2)) = at_wall(u, v) else {
                         continue;
-                    }
-                    let k = sector_of(du, dv);
+                    };
                     let lim = (scratch.rmax[k] - band)
                         .max(self.local[k] - ENVELOPE_REACH - 3.0 * s)
                         .max(0.0);
@@ -711,33 +667,28 @@ impl BoreState {
         changed
     }
 
-    /// Fits the circle through the sector means and the prior; keeps the previous estimate if
-    /// the fit is outside `tolerance`. Returns how far the geometry moved (clearances: the
-    /// largest change of the centre coordinates, the radius and the local radii).
-    pub fn fit(&mut self, tolerance: f64) -> f64 {
-        let mut prior = Moments::default();
-        let wp = 1.0 / (PRIOR_STD * PRIOR_STD);
-        for i in 0..PRIOR_POINTS {
-            let a = core::f64::consts::TAU * i as f64 / PRIOR_POINTS as f64;
-            prior.add(a.cos(), a.sin(), wp);
-        }
+    /// Fits the circle through the sectors' points and the prior, within `tolerance` of the
+    /// prior, and the local radius of each sector. Returns how far the geometry moved
+    /// (clearances: the largest change of the centre coordinates and the radius, and half the
+    /// largest change of a local radius).
+    pub fn fit(&mut self, tolerance: f64, scratch: &BoreScratch) -> f64 {
         let mut data = Moments::default();
         let mut observed = 0usize;
         let cap = 1.0 / (SECTOR_FLOOR * SECTOR_FLOOR);
         for sec in &self.sectors {
-            if sec.n >= MIN_SECTOR_SAMPLES {
+            if sec.observed() {
                 let mut sm = sec.m;
                 sm.scale((cap / sec.m.n).min(1.0));
                 data.merge(&sm);
                 observed += 1;
             }
         }
-        let mut m = prior;
+        let mut m = scratch.prior;
         m.merge(&data);
         let Some(free) = m.circle_fit(0.0) else {
             return 0.0;
         };
-        // An arc tells where it is far better than its curvature: up to RADIUS_ARC of the
+        // An arc tells where it is far better than its curvature: up to RADIUS_ARC_DEG of the
         // circle the radius is the prior's, then it blends into the data's until the points
         // cover half the circle; the centre is then fitted with that radius held (the prior
         // decides only the directions the data leaves open, such as along a resting spot).
@@ -754,22 +705,19 @@ impl BoreState {
             f.cu *= tolerance / off;
             f.cv *= tolerance / off;
         }
-        let moved = (f.cu - self.cu)
+        let mut moved = (f.cu - self.cu)
             .abs()
             .max((f.cv - self.cv).abs())
             .max((f.radius - self.radius).abs());
         self.cu = f.cu;
         self.cv = f.cv;
         self.radius = f.radius;
-        let mut moved = moved;
         for (loc, sec) in self.local.iter_mut().zip(&self.sectors) {
-            let r = if sec.n >= MIN_SECTOR_SAMPLES && sec.m.n > 0.0 {
+            let r = if sec.observed() && sec.m.n > 0.0 {
                 // RMS distance of the sector's points from the centre, noise taken out; it
                 // follows a non-circular contact curve, but noisy points binned by their own
                 // direction bias it, so it counts in proportion to how clean they are.
-                let sm = &sec.m;
-                let (cu, cv) = (self.cu, self.cv);
-                let r2 = (sm.q - 2.0 * cu * sm.u - 2.0 * cv * sm.v) / sm.n + cu * cu + cv * cv;
+                let r2 = sec.m.mean_square_distance(self.cu, self.cv);
                 let noise2 = sec.ss / sec.m.n;
                 let clean = 1.0 / (1.0 + noise2 / (LOCAL_NOISE * LOCAL_NOISE));
                 (self.radius + clean * (r2.max(0.0).sqrt() - self.radius)).clamp(lo, hi)
@@ -790,6 +738,20 @@ impl BoreState {
 mod tests {
     use super::*;
     use core::f64::consts::{PI, TAU};
+
+    /// The direction at the middle of sector `k`, rad.
+    fn sector_angle(k: usize) -> f64 {
+        let d = (k as f64 + 0.5) * 4.0 / SECTORS as f64;
+        // Inverse of the diamond angle.
+        let (q, p) = (d.floor(), d - d.floor());
+        let (u, v) = match q as i32 {
+            0 => (1.0 - p, p),
+            1 => (-p, 1.0 - p),
+            2 => (p - 1.0, -p),
+            _ => (p, p - 1.0),
+        };
+        v.atan2(u)
+    }
 
     #[test]
     fn sectors_follow_the_angle() {

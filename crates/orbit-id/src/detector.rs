@@ -769,13 +769,12 @@ impl Detector {
         let mut new_blocks = 0;
         while remaining > 0 {
             let slot = (st.block_head + st.block_count) % cap;
+            let (moments, r0) = block_sums(&st.xs, &st.ys, start, len, inv_c);
             st.blocks[slot] = Block {
                 start,
                 len,
-                moments: block_moments(&st.xs, &st.ys, start, len, inv_c),
-                r0: ring_points(&st.xs, &st.ys, start, len, inv_c)
-                    .map(|(u, v)| (u * u + v * v).sqrt())
-                    .sum(),
+                moments,
+                r0,
                 ..Block::default()
             };
             if st.block_count < cap {
@@ -863,10 +862,7 @@ impl Detector {
 
         // The bore geometry.
         if s.bore_estimation {
-            let mut mode = learning_mode(fit.as_ref(), texture, &wm, sn, runout, st, s);
-            if mode == Update::Contact && sn > TEXTURE_RELIABLE_NOISE && !coherent {
-                mode = Update::None;
-            }
+            let mode = learning_mode(fit.as_ref(), texture, &wm, sn, runout, coherent, st, s);
             let mut changed = false;
             for i in st.block_count - new_blocks..st.block_count {
                 let b = st.blocks[(st.block_head + i) % cap];
@@ -882,7 +878,7 @@ impl Detector {
             }
             // The new blocks are measured against the refitted geometry; the older ones keep
             // the sums against the geometry they were measured with unless it moved appreciably.
-            if changed && st.bore.fit(s.bore_tolerance) > RESCAN_MOVE {
+            if changed && st.bore.fit(s.bore_tolerance, &self.engine.bore) > RESCAN_MOVE {
                 update(st, 0);
             } else {
                 update(st, st.block_count - new_blocks);
@@ -1029,13 +1025,16 @@ const ENVELOPE_SHARE_BAND: f64 = 0.01;
 /// How the new samples of this analysis may teach the bore estimator. A window at a plausible
 /// wall whose texture is smooth (at most [`crate::bore::CONTACT_TEXTURE`] clearances, or
 /// [`LONG_ARC_TEXTURE`] when it covers most of the circle, plus allowances for the noise and
-/// the runout) is in permanent contact; else, at low noise, its envelope counts; else nothing.
+/// the runout) is in permanent contact — under heavy noise only if a `coherent` spectral line
+/// confirms it; else, at low noise, its envelope counts; else nothing.
+#[allow(clippy::too_many_arguments)]
 fn learning_mode(
     fit: Option<&crate::bore::CircleFit>,
     texture: f64,
     wm: &Moments,
     sn: f64,
     runout: f64,
+    coherent: bool,
     st: &State,
     s: &Settings,
 ) -> Update {
@@ -1044,9 +1043,8 @@ fn learning_mode(
         return Update::None;
     };
     let (cu, cv) = st.bore.centre();
-    // Mean distance² from the current centre, from the moments: is the window at a wall?
-    let n = wm.n.max(1.0);
-    let mean_q = (wm.q - 2.0 * cu * wm.u - 2.0 * cv * wm.v) / n + cu * cu + cv * cv - 2.0 * sn * sn;
+    // Mean distance² from the current centre, noise taken out: is the window at a wall?
+    let mean_q = wm.mean_square_distance(cu, cv) - 2.0 * sn * sn;
     let at_wall = mean_q.max(0.0).sqrt() >= s.no_touchdown_ratio * (1.0 - tol);
     if !at_wall {
         return Update::None;
@@ -1060,8 +1058,11 @@ fn learning_mode(
         crate::bore::CONTACT_TEXTURE
     };
     // The runout correction of the texture (a²/2) is not exact: what it leaves is allowed for.
-    if texture <= limit + CONTACT_TEXTURE_NOISE * sn + CONTACT_TEXTURE_RUNOUT * runout {
+    let smooth = texture <= limit + CONTACT_TEXTURE_NOISE * sn + CONTACT_TEXTURE_RUNOUT * runout;
+    if smooth && (sn <= TEXTURE_RELIABLE_NOISE || coherent) {
         Update::Contact
+    } else if smooth {
+        Update::None
     } else if sn <= crate::bore::ENVELOPE_MAX_NOISE {
         Update::Envelope
     } else {
@@ -1148,13 +1149,16 @@ fn ring_points<'a>(
     a.chain(b).map(move |(&x, &y)| (x * inv_c, y * inv_c))
 }
 
-/// Moments of a block's samples, in clearances about the sensor zero.
-fn block_moments(xs: &[f64], ys: &[f64], start: usize, len: usize, inv_c: f64) -> Moments {
+/// The geometry-free sums of a block's samples, in clearances about the sensor zero: their
+/// moments and Σ r.
+fn block_sums(xs: &[f64], ys: &[f64], start: usize, len: usize, inv_c: f64) -> (Moments, f64) {
     let mut m = Moments::default();
+    let mut r0 = 0.0;
     for (u, v) in ring_points(xs, ys, start, len, inv_c) {
-        m.add_unit(u, v);
+        m.add(u, v, 1.0);
+        r0 += (u * u + v * v).sqrt();
     }
-    m
+    (m, r0)
 }
 
 /// A block's sums against the bore: Σ r/R_local, Σ (r/R_local)², Σ max(0, 1 − r/R_local) and

@@ -202,6 +202,15 @@ impl Moments {
         self.qq += o.qq;
     }
 
+    /// Whether every sum is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.n, self.u, self.v, self.uu, self.vv, self.uv, self.uq, self.vq, self.q, self.qq,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+
     /// Mean squared distance of the points from `(cu, cv)`.
     pub fn mean_square_distance(&self, cu: f64, cv: f64) -> f64 {
         (self.q - 2.0 * cu * self.u - 2.0 * cv * self.v) / self.n + cu * cu + cv * cv
@@ -493,9 +502,8 @@ impl BoreState {
             ));
         }
         let finite = self.sectors.iter().all(|s| {
-            [s.n, s.ss, s.eu, s.ev, s.m.n, s.m.u, s.m.v, s.m.q, s.m.qq]
-                .iter()
-                .all(|v| v.is_finite())
+            [s.n, s.ss, s.eu, s.ev].iter().all(|v| v.is_finite())
+                && s.m.is_finite()
                 && s.n >= 0.0
                 && s.m.n >= 0.0
         });
@@ -766,6 +774,21 @@ mod tests {
         for k in 0..SECTORS {
             let a = sector_angle(k);
             assert_eq!(sector_of(a.cos(), a.sin()), k, "{k}");
+        }
+    }
+
+    #[test]
+    fn a_restored_map_with_any_non_finite_sum_is_refused() {
+        assert!(BoreState::default().check(0.3).is_ok());
+        for k in 0..10 {
+            let mut b = BoreState::default();
+            let m = &mut b.sectors[3].m;
+            let f = [
+                &mut m.n, &mut m.u, &mut m.v, &mut m.uu, &mut m.vv, &mut m.uv, &mut m.uq,
+                &mut m.vq, &mut m.q, &mut m.qq,
+            ];
+            *f.into_iter().nth(k).unwrap() = f64::NAN;
+            assert!(b.check(0.3).is_err(), "sum {k}");
         }
     }
 

@@ -2,9 +2,13 @@
 //!
 //! The integer codes are part of the public interface of both FMUs (`orbit_class` of
 //! OrbitIdentifier, `orbit_truth` of RotorTdb) and of the command-line tool, so they never change.
+//! [`score`] scores an identified class sequence against the truth (accuracy, latency) with the
+//! definitions of docs/validation.md, for every Rust test and tool that does.
 #![forbid(unsafe_code)]
 
 use core::fmt;
+
+pub mod score;
 
 use serde::{Deserialize, Serialize};
 

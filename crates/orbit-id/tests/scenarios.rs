@@ -6,8 +6,12 @@
 //! equals the truth, and the same share leaving out the samples around every change of the
 //! truth — from one truth window before it (the truth is decided over a trailing window of its
 //! own, so it changes late) to one analysis window after it (the identifier cannot report a
-//! response before a window of it has been seen).
+//! response before a window of it has been seen). The scores are those of docs/validation.md
+//! (`orbit_class::score`); in the perfect installation every established response must also
+//! be reported before it ends (its latency is printed).
 
+use orbit_class::OrbitClass;
+use orbit_class::score::{self, Latency, Response};
 use orbit_id::{Detector, Settings};
 use rotor_dynamics::{Plant, PlantParams, scenarios};
 
@@ -16,6 +20,8 @@ const FS: f64 = 10e3;
 struct Score {
     after_first_window: f64,
     outside_transitions: f64,
+    /// Every response of the truth with its latency (docs/validation.md).
+    responses: Vec<Response>,
 }
 
 fn score(name: &str) -> Score {
@@ -41,28 +47,16 @@ fn score_installed(name: &str, params: &PlantParams, clearance_factor: f64) -> S
         det.push(o.x, o.y);
         trace.push((t, o.orbit_truth, det.decision().class));
     }
-    let changes: Vec<f64> = trace
-        .windows(2)
-        .filter(|w| w[0].1 != w[1].1)
-        .map(|w| w[1].0)
-        .collect();
+    let time: Vec<f64> = trace.iter().map(|s| s.0).collect();
+    let truth: Vec<OrbitClass> = trace.iter().map(|s| s.1).collect();
+    let class: Vec<OrbitClass> = trace.iter().map(|s| s.2).collect();
     // Around a change both estimates lag: the truth by up to its trailing window, the
     // identifier by up to one analysis window.
-    let near_change = |t: f64| {
-        changes
-            .iter()
-            .any(|&c| t >= c - truth_window && t < c + window)
-    };
-    let share = |keep: &dyn Fn(f64) -> bool| {
-        let kept: Vec<_> = trace.iter().filter(|(t, _, _)| keep(*t)).collect();
-        kept.iter()
-            .filter(|(_, truth, class)| truth == class)
-            .count() as f64
-            / kept.len() as f64
-    };
+    let away = score::away_from_changes(&time, &truth, window, truth_window, window);
     Score {
-        after_first_window: share(&|t| t >= window),
-        outside_transitions: share(&|t| t >= window && !near_change(t)),
+        after_first_window: score::accuracy(&truth, &class, &score::after_warmup(&time, window)),
+        outside_transitions: score::accuracy(&truth, &class, &away),
+        responses: score::latencies(&time, &truth, &class, window),
     }
 }
 
@@ -71,16 +65,30 @@ fn every_reference_scenario_agrees_with_the_truth() {
     let mut failures = Vec::new();
     for name in scenarios::names() {
         let s = score(&name);
+        let latencies: Vec<String> = s
+            .responses
+            .iter()
+            .map(|r| match r.latency {
+                Latency::Transient => format!("{} (transient)", r.class.name()),
+                Latency::Never => format!("{} never reported", r.class.name()),
+                Latency::After(l) => format!("{} after {:.0} ms", r.class.name(), 1e3 * l),
+            })
+            .collect();
         println!(
-            "{name}: {:.1} % after the first window, {:.1} % away from truth changes",
+            "{name}: {:.1} % after the first window, {:.1} % away from truth changes; {}",
             100.0 * s.after_first_window,
-            100.0 * s.outside_transitions
+            100.0 * s.outside_transitions,
+            latencies.join(", ")
         );
-        if s.outside_transitions < 0.99 || s.after_first_window < 0.90 {
+        let missed = s.responses.iter().any(|r| r.latency == Latency::Never);
+        if s.outside_transitions < 0.99 || s.after_first_window < 0.90 || missed {
             failures.push(name);
         }
     }
-    assert!(failures.is_empty(), "below the floors: {failures:?}");
+    assert!(
+        failures.is_empty(),
+        "below the floors or a response never reported: {failures:?}"
+    );
 }
 
 /// An installation: the clearance parameter off by a factor, the sensor zero offset, the gains,

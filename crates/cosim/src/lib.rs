@@ -5,15 +5,24 @@
 //! The coupling is the same as `scripts/cosim.py` (fmpy): a fixed communication step, Jacobi
 //! order (the identifier is given the plant outputs at the start of each step, then both
 //! step), so the two masters agree sample for sample.
+//!
+//! [`run`] makes one coupled run from scratch. A [`Pair`] keeps the two instances and runs
+//! point after point through `fmi2Reset`, recording the outputs asked for.
 #![forbid(unsafe_code)]
+
+mod fmu_log;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub use fmu_log::capture as capture_fmu_messages;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::schema::fmi2::ScalarVariableElement;
 use fmi::traits::FmiImport;
+use orbit_class::score;
 
 /// A value to give a variable before initialisation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,9 +57,10 @@ enum Kind {
 
 /// One instantiated FMU with its variables by name.
 pub struct Unit {
-    // Keeps the unpacked archive alive as long as the instance.
-    _import: Fmi2Import,
+    // The unpacked archive, kept as long as the instance and for fresh instances.
+    import: Fmi2Import,
     instance: InstanceCS,
+    instance_name: String,
     vars: HashMap<String, (u32, Kind)>,
     name: String,
 }
@@ -76,11 +86,38 @@ impl Unit {
             .instantiate_cs(instance_name, false, false)
             .map_err(|e| err(format!("cannot instantiate {name}: {e}")))?;
         Ok(Unit {
-            _import: import,
+            import,
             instance,
+            instance_name: instance_name.to_owned(),
             vars,
             name,
         })
+    }
+
+    /// Replaces the instance by a fresh one of the same unpacked FMU (the old one is freed).
+    pub fn renew(&mut self) -> Result<(), Error> {
+        self.instance = self
+            .import
+            .instantiate_cs(&self.instance_name, false, false)
+            .map_err(|e| err(format!("cannot instantiate {} again: {e}", self.name)))?;
+        Ok(())
+    }
+
+    /// The model name of the FMU.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The start value the model description declares for a Real variable, if any.
+    pub fn start_real(&self, name: &str) -> Option<f64> {
+        self.import
+            .model_description()
+            .get_model_variables()
+            .find(|v| v.name == name)
+            .and_then(|v| match &v.elem {
+                ScalarVariableElement::Real(r) => r.start,
+                _ => None,
+            })
     }
 
     fn var(&self, name: &str) -> Result<(u32, Kind), Error> {
@@ -151,22 +188,25 @@ pub fn read_start_values(path: &Path) -> Result<Vec<(String, Value)>, Error> {
             path.display()
         ))
     })?;
+    start_values(obj).map_err(|e| err(format!("{}: {e}", path.display())))
+}
+
+/// Start values from a JSON object of values by variable name: a boolean, an integer (for an
+/// Integer variable, or a Real one) or a number.
+pub fn start_values(
+    obj: &serde_json::Map<String, serde_json::Value>,
+) -> Result<Vec<(String, Value)>, String> {
     obj.iter()
         .map(|(k, v)| {
             let value = match v {
                 serde_json::Value::Bool(b) => Value::Boolean(*b),
                 serde_json::Value::Number(n) if n.is_i64() => {
                     Value::Integer(i32::try_from(n.as_i64().unwrap()).map_err(|_| {
-                        err(format!("{}: `{k}` = {n} is out of range", path.display()))
+                        format!("`{k}` = {n} is out of range (expected a 32-bit integer)")
                     })?)
                 }
                 serde_json::Value::Number(n) => Value::Real(n.as_f64().unwrap()),
-                other => {
-                    return Err(err(format!(
-                        "{}: `{k}` = {other}, expected a number or a boolean",
-                        path.display()
-                    )));
-                }
+                other => return Err(format!("`{k}` = {other}, expected a number or a boolean")),
             };
             Ok((k.clone(), value))
         })
@@ -201,121 +241,343 @@ pub struct Trace {
 }
 
 impl Trace {
+    /// The outputs a trace is made of, as a recording.
+    pub fn outputs() -> Outputs {
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect();
+        Outputs {
+            plant: names(&["x", "y", "orbit_truth"]),
+            identifier: names(&[
+                "orbit_class",
+                "mean_radius_ratio",
+                "dominant_frequency",
+                "whirl_frequency",
+            ]),
+        }
+    }
+
+    /// The trace of a recording of [`Trace::outputs`] with communication step `step` [s].
+    pub fn from_recording(rec: Recorded, step: f64) -> Result<Trace, Error> {
+        let (mut p, mut i) = (rec.plant, rec.identifier);
+        Ok(Trace {
+            time: (0..=rec.steps).map(|k| k as f64 * step).collect(),
+            x: take(&mut p, "x")?.reals("x")?,
+            y: take(&mut p, "y")?.reals("y")?,
+            orbit_truth: take(&mut p, "orbit_truth")?.integers("orbit_truth")?,
+            orbit_class: take(&mut i, "orbit_class")?.integers("orbit_class")?,
+            mean_radius_ratio: take(&mut i, "mean_radius_ratio")?.reals("mean_radius_ratio")?,
+            dominant_frequency: take(&mut i, "dominant_frequency")?.reals("dominant_frequency")?,
+            whirl_frequency: take(&mut i, "whirl_frequency")?.reals("whirl_frequency")?,
+        })
+    }
+
     /// Share of points at or after `warmup` where `orbit_class` equals `orbit_truth`.
     pub fn agreement(&self, warmup: f64) -> f64 {
-        let pairs: Vec<_> = self
-            .time
-            .iter()
-            .zip(self.orbit_class.iter().zip(&self.orbit_truth))
-            .filter(|(t, _)| **t >= warmup)
-            .collect();
-        if pairs.is_empty() {
-            return f64::NAN;
-        }
-        pairs.iter().filter(|(_, (a, b))| a == b).count() as f64 / pairs.len() as f64
+        score::accuracy(
+            &self.orbit_truth,
+            &self.orbit_class,
+            &score::after_warmup(&self.time, warmup),
+        )
     }
 }
 
-/// Runs the coupled co-simulation.
-pub fn run(cfg: &Config) -> Result<Trace, Error> {
-    if !(cfg.step > 0.0 && cfg.stop_time > 0.0) {
-        return Err(err(format!(
-            "step = {} s and stop time = {} s must be positive",
-            cfg.step, cfg.stop_time
-        )));
+/// One point to run on a [`Pair`]: what a [`Config`] holds apart from the FMUs.
+#[derive(Debug, Clone)]
+pub struct Point {
+    pub plant_values: Vec<(String, Value)>,
+    /// Set after `clearance` and `sample_rate`, so they may replace them.
+    pub identifier_values: Vec<(String, Value)>,
+    /// Clearance given to the identifier [m].
+    pub clearance: f64,
+    pub stop_time: f64,
+    /// Communication step [s]; the identifier samples at its inverse.
+    pub step: f64,
+}
+
+/// The outputs to record at every communication point, by variable name.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Outputs {
+    pub plant: Vec<String>,
+    pub identifier: Vec<String>,
+}
+
+/// The recorded values of one variable, one per communication point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    Real(Vec<f64>),
+    Integer(Vec<i32>),
+    Boolean(Vec<bool>),
+}
+
+/// Takes the column `name` out of a recording's columns.
+fn take(columns: &mut Vec<(String, Column)>, name: &str) -> Result<Column, Error> {
+    let i = columns
+        .iter()
+        .position(|(n, _)| n == name)
+        .ok_or_else(|| err(format!("the recording has no `{name}`")))?;
+    Ok(columns.swap_remove(i).1)
+}
+
+impl Column {
+    fn reals(self, name: &str) -> Result<Vec<f64>, Error> {
+        match self {
+            Column::Real(v) => Ok(v),
+            _ => Err(err(format!("`{name}` is not a Real variable"))),
+        }
     }
-    let mut plant = Unit::open(&cfg.plant_fmu, "plant")?;
-    let mut ident = Unit::open(&cfg.identifier_fmu, "identifier")?;
-    let fail = |who: &str, what: &str, e: fmi::fmi2::Fmi2Error| err(format!("{who}: {what}: {e}"));
-    for (u, who) in [(&mut plant, "RotorTdb"), (&mut ident, "OrbitIdentifier")] {
-        u.instance()
-            .setup_experiment(None, 0.0, Some(cfg.stop_time))
-            .map_err(|e| fail(who, "fmi2SetupExperiment", e))?;
+
+    fn integers(self, name: &str) -> Result<Vec<i32>, Error> {
+        match self {
+            Column::Integer(v) => Ok(v),
+            _ => Err(err(format!("`{name}` is not an Integer variable"))),
+        }
     }
-    for (k, v) in &cfg.plant_values {
-        plant.set(k, *v)?;
+}
+
+/// What a [`Pair`] recorded over one point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recorded {
+    /// Communication steps: every column has `steps + 1` values, at t = k · step.
+    pub steps: usize,
+    /// The plant's columns, in the order asked for.
+    pub plant: Vec<(String, Column)>,
+    /// The identifier's columns, in the order asked for.
+    pub identifier: Vec<(String, Column)>,
+    /// Messages the FMUs logged during the point, `instance: message`.
+    pub log: Vec<String>,
+    /// Wall time of the point [s], from the reset to the end of `fmi2Terminate`.
+    pub wall_time: f64,
+}
+
+/// The recorded outputs of one unit: value references and get buffers by type, one column per
+/// output.
+struct Probe {
+    refs: [Vec<u32>; 3],
+    reals: Vec<f64>,
+    integers: Vec<i32>,
+    booleans: Vec<i32>,
+    /// Per column: its type and its place in the get buffer of that type.
+    slots: Vec<(Kind, usize)>,
+    columns: Vec<(String, Column)>,
+}
+
+impl Probe {
+    fn new(unit: &Unit, names: &[String], capacity: usize) -> Result<Probe, Error> {
+        let mut refs: [Vec<u32>; 3] = Default::default();
+        let mut slots = Vec::new();
+        let mut columns = Vec::new();
+        for name in names {
+            let (vr, kind) = unit.var(name)?;
+            let (k, column) = match kind {
+                Kind::Real => (0, Column::Real(Vec::with_capacity(capacity))),
+                Kind::Integer => (1, Column::Integer(Vec::with_capacity(capacity))),
+                Kind::Boolean => (2, Column::Boolean(Vec::with_capacity(capacity))),
+            };
+            slots.push((kind, refs[k].len()));
+            refs[k].push(vr);
+            columns.push((name.clone(), column));
+        }
+        Ok(Probe {
+            reals: vec![0.0; refs[0].len()],
+            integers: vec![0; refs[1].len()],
+            booleans: vec![0; refs[2].len()],
+            refs,
+            slots,
+            columns,
+        })
     }
-    ident.set("clearance", Value::Real(cfg.clearance))?;
-    ident.set("sample_rate", Value::Real(1.0 / cfg.step))?;
-    for (k, v) in &cfg.identifier_values {
-        ident.set(k, *v)?;
+
+    /// Reads the unit's outputs and appends them to the columns.
+    fn sample(&mut self, unit: &mut Unit) -> Result<(), Error> {
+        let who = &unit.name;
+        let i = &mut unit.instance;
+        if !self.refs[0].is_empty() {
+            i.get_real(&self.refs[0], &mut self.reals)
+                .map_err(|e| err(format!("{who}: fmi2GetReal: {e}")))?;
+        }
+        if !self.refs[1].is_empty() {
+            i.get_integer(&self.refs[1], &mut self.integers)
+                .map_err(|e| err(format!("{who}: fmi2GetInteger: {e}")))?;
+        }
+        if !self.refs[2].is_empty() {
+            i.get_boolean(&self.refs[2], &mut self.booleans)
+                .map_err(|e| err(format!("{who}: fmi2GetBoolean: {e}")))?;
+        }
+        for (&(kind, j), (_, column)) in self.slots.iter().zip(&mut self.columns) {
+            match (kind, column) {
+                (Kind::Real, Column::Real(v)) => v.push(self.reals[j]),
+                (Kind::Integer, Column::Integer(v)) => v.push(self.integers[j]),
+                (Kind::Boolean, Column::Boolean(v)) => v.push(self.booleans[j] != 0),
+                _ => unreachable!("a column has the type of its slot"),
+            }
+        }
+        Ok(())
     }
-    for (u, who) in [(&mut plant, "RotorTdb"), (&mut ident, "OrbitIdentifier")] {
-        u.instance()
-            .enter_initialization_mode()
-            .map_err(|e| fail(who, "fmi2EnterInitializationMode", e))?;
-        u.instance()
-            .exit_initialization_mode()
-            .map_err(|e| fail(who, "fmi2ExitInitializationMode", e))?;
+}
+
+/// The two instantiated units of the coupled system, reused point after point: every point
+/// after the first starts with `fmi2Reset` of both.
+pub struct Pair {
+    plant: Unit,
+    identifier: Unit,
+    used: bool,
+}
+
+impl Pair {
+    /// Opens both FMUs and instantiates them.
+    pub fn open(plant_fmu: &Path, identifier_fmu: &Path) -> Result<Pair, Error> {
+        Ok(Pair {
+            plant: Unit::open(plant_fmu, "plant")?,
+            identifier: Unit::open(identifier_fmu, "identifier")?,
+            used: false,
+        })
     }
-    let p_xy = [plant.real_ref("x")?, plant.real_ref("y")?];
-    let p_truth = [plant.integer_ref("orbit_truth")?];
-    let i_xy = [ident.real_ref("x")?, ident.real_ref("y")?];
-    let i_class = [ident.integer_ref("orbit_class")?];
-    let i_reals = [
-        ident.real_ref("mean_radius_ratio")?,
-        ident.real_ref("dominant_frequency")?,
-        ident.real_ref("whirl_frequency")?,
-    ];
-    let n = (cfg.stop_time / cfg.step).round() as usize;
-    let mut tr = Trace::default();
-    let mut xy = [0.0; 2];
-    let mut reals = [0.0; 3];
-    let mut ints = [0; 1];
-    let mut record =
-        |plant: &mut Unit, ident: &mut Unit, t: f64, tr: &mut Trace| -> Result<(), Error> {
+
+    pub fn plant(&self) -> &Unit {
+        &self.plant
+    }
+
+    pub fn identifier(&self) -> &Unit {
+        &self.identifier
+    }
+
+    /// Replaces both instances by fresh ones (after a failed point, whose instances may be
+    /// left in any state).
+    pub fn renew(&mut self) -> Result<(), Error> {
+        self.plant.renew()?;
+        self.identifier.renew()?;
+        self.used = false;
+        Ok(())
+    }
+
+    /// Runs one point and records `outputs` at every communication point. On an error the
+    /// message ends with what the FMUs logged; the instances are then best renewed.
+    pub fn simulate(&mut self, point: &Point, outputs: &Outputs) -> Result<Recorded, Error> {
+        fmu_log::clear();
+        let t0 = Instant::now();
+        self.coupled_run(point, outputs)
+            .map(|(steps, plant, identifier)| Recorded {
+                steps,
+                plant,
+                identifier,
+                log: fmu_log::take(),
+                wall_time: t0.elapsed().as_secs_f64(),
+            })
+            .map_err(|e| {
+                let log = fmu_log::take();
+                if log.is_empty() {
+                    e
+                } else {
+                    err(format!("{e}; the FMU logged: {}", log.join("; ")))
+                }
+            })
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn coupled_run(
+        &mut self,
+        point: &Point,
+        outputs: &Outputs,
+    ) -> Result<(usize, Vec<(String, Column)>, Vec<(String, Column)>), Error> {
+        if !(point.step > 0.0 && point.stop_time > 0.0) {
+            return Err(err(format!(
+                "step = {} s and stop time = {} s must be positive",
+                point.step, point.stop_time
+            )));
+        }
+        let steps = (point.stop_time / point.step).round();
+        if steps > f64::from(u32::MAX) {
+            return Err(err(format!(
+                "stop time {} s / step {} s = {steps:e} communication steps, expected at most {}",
+                point.stop_time,
+                point.step,
+                u32::MAX
+            )));
+        }
+        let n = steps as usize;
+        // Large runs grow their columns as they go.
+        let capacity = (n + 1).min(1 << 22);
+        let mut p_probe = Probe::new(&self.plant, &outputs.plant, capacity)?;
+        let mut i_probe = Probe::new(&self.identifier, &outputs.identifier, capacity)?;
+        let p_xy = [self.plant.real_ref("x")?, self.plant.real_ref("y")?];
+        let i_xy = [
+            self.identifier.real_ref("x")?,
+            self.identifier.real_ref("y")?,
+        ];
+        let (plant, ident) = (&mut self.plant, &mut self.identifier);
+        let fail =
+            |who: &str, what: &str, e: fmi::fmi2::Fmi2Error| err(format!("{who}: {what}: {e}"));
+        if self.used {
+            for u in [&mut *plant, &mut *ident] {
+                u.instance
+                    .reset()
+                    .map_err(|e| fail(&u.name, "fmi2Reset", e))?;
+            }
+        }
+        self.used = true;
+        for u in [&mut *plant, &mut *ident] {
+            u.instance
+                .setup_experiment(None, 0.0, Some(point.stop_time))
+                .map_err(|e| fail(&u.name, "fmi2SetupExperiment", e))?;
+        }
+        for (k, v) in &point.plant_values {
+            plant.set(k, *v)?;
+        }
+        ident.set("clearance", Value::Real(point.clearance))?;
+        ident.set("sample_rate", Value::Real(1.0 / point.step))?;
+        for (k, v) in &point.identifier_values {
+            ident.set(k, *v)?;
+        }
+        for u in [&mut *plant, &mut *ident] {
+            u.instance
+                .enter_initialization_mode()
+                .map_err(|e| fail(&u.name, "fmi2EnterInitializationMode", e))?;
+            u.instance
+                .exit_initialization_mode()
+                .map_err(|e| fail(&u.name, "fmi2ExitInitializationMode", e))?;
+        }
+        p_probe.sample(plant)?;
+        i_probe.sample(ident)?;
+        let mut xy = [0.0; 2];
+        for k in 0..n {
+            let t = k as f64 * point.step;
             plant
-                .instance()
+                .instance
                 .get_real(&p_xy, &mut xy)
-                .map_err(|e| fail("RotorTdb", "fmi2GetReal", e))?;
-            tr.time.push(t);
-            tr.x.push(xy[0]);
-            tr.y.push(xy[1]);
+                .map_err(|e| fail(&plant.name, "fmi2GetReal", e))?;
+            ident
+                .instance
+                .set_real(&i_xy, &xy)
+                .map_err(|e| fail(&ident.name, "fmi2SetReal", e))?;
             plant
-                .instance()
-                .get_integer(&p_truth, &mut ints)
-                .map_err(|e| fail("RotorTdb", "fmi2GetInteger", e))?;
-            tr.orbit_truth.push(ints[0]);
+                .instance
+                .do_step(t, point.step, true)
+                .map_err(|e| fail(&plant.name, &format!("fmi2DoStep at t = {t}"), e))?;
             ident
-                .instance()
-                .get_integer(&i_class, &mut ints)
-                .map_err(|e| fail("OrbitIdentifier", "fmi2GetInteger", e))?;
-            tr.orbit_class.push(ints[0]);
-            ident
-                .instance()
-                .get_real(&i_reals, &mut reals)
-                .map_err(|e| fail("OrbitIdentifier", "fmi2GetReal", e))?;
-            tr.mean_radius_ratio.push(reals[0]);
-            tr.dominant_frequency.push(reals[1]);
-            tr.whirl_frequency.push(reals[2]);
-            Ok(())
-        };
-    record(&mut plant, &mut ident, 0.0, &mut tr)?;
-    for k in 0..n {
-        let t = k as f64 * cfg.step;
-        let mut u = [0.0; 2];
-        plant
-            .instance()
-            .get_real(&p_xy, &mut u)
-            .map_err(|e| fail("RotorTdb", "fmi2GetReal", e))?;
-        ident
-            .instance()
-            .set_real(&i_xy, &u)
-            .map_err(|e| fail("OrbitIdentifier", "fmi2SetReal", e))?;
-        plant
-            .instance()
-            .do_step(t, cfg.step, true)
-            .map_err(|e| fail("RotorTdb", &format!("fmi2DoStep at t = {t}"), e))?;
-        ident
-            .instance()
-            .do_step(t, cfg.step, true)
-            .map_err(|e| fail("OrbitIdentifier", &format!("fmi2DoStep at t = {t}"), e))?;
-        record(&mut plant, &mut ident, (k + 1) as f64 * cfg.step, &mut tr)?;
+                .instance
+                .do_step(t, point.step, true)
+                .map_err(|e| fail(&ident.name, &format!("fmi2DoStep at t = {t}"), e))?;
+            p_probe.sample(plant)?;
+            i_probe.sample(ident)?;
+        }
+        for u in [&mut *plant, &mut *ident] {
+            u.instance
+                .terminate()
+                .map_err(|e| fail(&u.name, "fmi2Terminate", e))?;
+        }
+        Ok((n, p_probe.columns, i_probe.columns))
     }
-    for (u, who) in [(&mut plant, "RotorTdb"), (&mut ident, "OrbitIdentifier")] {
-        u.instance()
-            .terminate()
-            .map_err(|e| fail(who, "fmi2Terminate", e))?;
-    }
-    Ok(tr)
+}
+
+/// Runs the coupled co-simulation once, on fresh instances.
+pub fn run(cfg: &Config) -> Result<Trace, Error> {
+    let mut pair = Pair::open(&cfg.plant_fmu, &cfg.identifier_fmu)?;
+    let point = Point {
+        plant_values: cfg.plant_values.clone(),
+        identifier_values: cfg.identifier_values.clone(),
+        clearance: cfg.clearance,
+        stop_time: cfg.stop_time,
+        step: cfg.step,
+    };
+    let rec = pair.simulate(&point, &Trace::outputs())?;
+    Trace::from_recording(rec, cfg.step)
 }

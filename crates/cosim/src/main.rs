@@ -16,6 +16,7 @@ use touchdown_cosim::{Config, Error, read_start_values, run};
 const USAGE: &str = "usage: touchdown-cosim (--scenario NAME | --params FILE.json) [--clearance M] [--stop-time S] [--step S] [--fmu-dir DIR] [--scenario-dir DIR] [--csv FILE]";
 
 fn main() -> ExitCode {
+    touchdown_cosim::capture_fmu_messages();
     match real_main() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -7,10 +7,12 @@
 //! step), so the two masters agree sample for sample.
 //!
 //! [`run`] makes one coupled run from scratch. A [`Pair`] keeps the two instances and runs
-//! point after point through `fmi2Reset`, recording the outputs asked for.
+//! point after point through `fmi2Reset`, recording the outputs asked for; [`serve`] is the
+//! line protocol of `touchdown-cosim serve`, which does that for a study's points.
 #![forbid(unsafe_code)]
 
 mod fmu_log;
+pub mod serve;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

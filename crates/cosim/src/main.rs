@@ -4,16 +4,19 @@
 //! touchdown-cosim --scenario pendulum_reference [--stop-time 1] [--step 1e-4] \
 //!                 [--fmu-dir target/fmu] [--csv out.csv]
 //! touchdown-cosim --params rig.json --clearance 3e-4
+//! touchdown-cosim serve [--fmu-dir target/fmu]      # points as JSON lines on stdin
 //! ```
 //! `--fmu-dir` defaults to `target/fmu` and `--scenario-dir` to `scenarios`, relative to the
-//! current directory.
+//! current directory. `serve` is the long-lived point runner of what-if studies
+//! ([`touchdown_cosim::serve`], docs/studies.md).
+use std::io::BufWriter;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use touchdown_cosim::{Config, Error, read_start_values, run};
 
-const USAGE: &str = "usage: touchdown-cosim (--scenario NAME | --params FILE.json) [--clearance M] [--stop-time S] [--step S] [--fmu-dir DIR] [--scenario-dir DIR] [--csv FILE]";
+const USAGE: &str = "usage: touchdown-cosim (--scenario NAME | --params FILE.json) [--clearance M] [--stop-time S] [--step S] [--fmu-dir DIR] [--scenario-dir DIR] [--csv FILE]\n       touchdown-cosim serve [--fmu-dir DIR]   (requests as JSON lines on stdin, docs/studies.md)";
 
 fn main() -> ExitCode {
     touchdown_cosim::capture_fmu_messages();
@@ -32,7 +35,36 @@ fn number(flag: &str, v: Option<String>) -> Result<f64, Error> {
         .map_err(|_| Error(format!("{flag} = {v:?}, expected a number")))
 }
 
+/// `touchdown-cosim serve`: requests on stdin, responses on stdout, until stdin ends.
+fn serve_main(mut args: impl Iterator<Item = String>) -> Result<(), Error> {
+    let mut fmu_dir = PathBuf::from("target/fmu");
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--fmu-dir" => {
+                fmu_dir = args
+                    .next()
+                    .map(PathBuf::from)
+                    .ok_or_else(|| Error(format!("--fmu-dir needs a directory\n{USAGE}")))?
+            }
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                return Ok(());
+            }
+            other => return Err(Error(format!("serve: unknown argument {other:?}\n{USAGE}"))),
+        }
+    }
+    let stdout = std::io::stdout();
+    touchdown_cosim::serve::serve(
+        &fmu_dir,
+        std::io::stdin().lock(),
+        BufWriter::new(stdout.lock()),
+    )
+}
+
 fn real_main() -> Result<(), Error> {
+    if std::env::args().nth(1).as_deref() == Some("serve") {
+        return serve_main(std::env::args().skip(2));
+    }
     // Defaults are relative to the current directory: the repository root.
     let root = PathBuf::from(".");
     let mut scenario = None;

@@ -583,3 +583,46 @@ pub fn run(cfg: &Config) -> Result<Trace, Error> {
     let rec = pair.simulate(&point, &Trace::outputs())?;
     Trace::from_recording(rec, cfg.step)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn start_values_read_the_double_their_text_denotes() {
+        // Texts a study writes (Python's shortest repr) that a fast, inexact float parser reads
+        // one unit in the last place off.
+        for text in [
+            "1.4142135623730951e-05",
+            "2.8284271247461902e-05",
+            "1.4999999999999999e-05",
+        ] {
+            let obj = serde_json::from_str(&format!("{{\"v\": {text}}}")).unwrap();
+            let exact: f64 = text.parse().unwrap();
+            assert_eq!(
+                start_values(&obj).unwrap(),
+                [("v".to_string(), Value::Real(exact))],
+                "{text}"
+            );
+        }
+    }
+
+    #[test]
+    fn start_values_keep_their_json_types() {
+        let obj = serde_json::from_str(r#"{"a": 1, "b": 1.0, "c": true, "d": -7}"#).unwrap();
+        assert_eq!(
+            start_values(&obj).unwrap(),
+            [
+                ("a".to_string(), Value::Integer(1)),
+                ("b".to_string(), Value::Real(1.0)),
+                ("c".to_string(), Value::Boolean(true)),
+                ("d".to_string(), Value::Integer(-7)),
+            ]
+        );
+        let obj = serde_json::from_str(r#"{"s": null}"#).unwrap();
+        assert_eq!(
+            start_values(&obj).unwrap_err(),
+            "`s` = null, expected a number or a boolean"
+        );
+    }
+}

@@ -67,7 +67,7 @@ pub fn serve(fmu_dir: &Path, mut input: impl BufRead, mut output: impl Write) ->
         let text = match std::str::from_utf8(&bytes) {
             Ok(text) => text.trim(),
             Err(e) => {
-                let error = format!("line {line}: expected UTF-8 text, got invalid bytes ({e})");
+                let error = format!("expected UTF-8 text, got invalid bytes ({e})");
                 write_line(&mut output, &failure(Json::Null, line, error)).map_err(io)?;
                 continue;
             }
@@ -76,7 +76,7 @@ pub fn serve(fmu_dir: &Path, mut input: impl BufRead, mut output: impl Write) ->
             continue;
         }
         let response = match request(text, default_clearance) {
-            Err((id, error)) => failure(id, line, format!("line {line}: {error}")),
+            Err((id, error)) => failure(id, line, error),
             Ok((id, point, outputs)) => match pair.simulate(&point, &outputs) {
                 Ok(rec) => success(id, line, rec),
                 Err(e) => {

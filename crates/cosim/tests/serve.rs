@@ -183,7 +183,7 @@ fn bad_lines_and_a_failed_point_give_error_lines_and_the_worker_goes_on() {
     assert_eq!(r[1]["ok"], false);
     assert_eq!(
         r[1]["error"],
-        "line 2: expected a JSON object (one request per line), got `this is not JSON`: not JSON at column 2"
+        "expected a JSON object (one request per line), got `this is not JSON`: not JSON at column 2"
     );
 
     assert_eq!(r[2]["id"], "refused");
@@ -197,7 +197,7 @@ fn bad_lines_and_a_failed_point_give_error_lines_and_the_worker_goes_on() {
     assert_eq!(r[3]["id"], "late");
     assert_eq!(
         r[3]["error"],
-        "line 5: expected `stop_time` (a positive number of seconds)"
+        "expected `stop_time` (a positive number of seconds)"
     );
     assert_eq!(r[4]["id"], "unknown");
     assert_eq!(r[4]["error"], "RotorTdb has no variable `no_such_output`");

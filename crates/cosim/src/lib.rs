@@ -222,10 +222,10 @@ pub struct Config {
     pub identifier_fmu: PathBuf,
     pub plant_values: Vec<(String, Value)>,
     pub identifier_values: Vec<(String, Value)>,
-    /// Clearance given to the identifier [m].
+    /// Clearance given to the identifier \[m\].
     pub clearance: f64,
     pub stop_time: f64,
-    /// Communication step [s]; the identifier samples at its inverse.
+    /// Communication step \[s\]; the identifier samples at its inverse.
     pub step: f64,
 }
 
@@ -257,7 +257,7 @@ impl Trace {
         }
     }
 
-    /// The trace of a recording of [`Trace::outputs`] with communication step `step` [s].
+    /// The trace of a recording of [`Trace::outputs`] with communication step `step` \[s\].
     pub fn from_recording(rec: Recorded, step: f64) -> Result<Trace, Error> {
         let (mut p, mut i) = (rec.plant, rec.identifier);
         Ok(Trace {
@@ -288,10 +288,10 @@ pub struct Point {
     pub plant_values: Vec<(String, Value)>,
     /// Set after `clearance` and `sample_rate`, so they may replace them.
     pub identifier_values: Vec<(String, Value)>,
-    /// Clearance given to the identifier [m].
+    /// Clearance given to the identifier \[m\].
     pub clearance: f64,
     pub stop_time: f64,
-    /// Communication step [s]; the identifier samples at its inverse.
+    /// Communication step \[s\]; the identifier samples at its inverse.
     pub step: f64,
 }
 
@@ -346,7 +346,7 @@ pub struct Recorded {
     pub identifier: Vec<(String, Column)>,
     /// Messages the FMUs logged during the point, `instance: message`.
     pub log: Vec<String>,
-    /// Wall time of the point [s], from the reset to the end of `fmi2Terminate`.
+    /// Wall time of the point \[s\], from the reset to the end of `fmi2Terminate`.
     pub wall_time: f64,
 }
 

@@ -7,12 +7,12 @@
 //!   and writes `{"ready": true, "protocol": 1, "plant": "RotorTdb", "identifier":
 //!   "OrbitIdentifier"}` (or `{"ready": false, "error": "..."}` and exits with status 1);
 //! - each request line is an object: `id` (a string or a number, echoed back), `plant` and
-//!   `identifier` (start values by variable name, optional), `stop_time` and `step` [s], and
+//!   `identifier` (start values by variable name, optional), `stop_time` and `step` \[s\], and
 //!   `record` (`{"plant": [names], "identifier": [names]}`, optional: the one-shot run's
 //!   columns by default);
 //! - each response line has `id` (null when the line had none), `line` (the request's line
 //!   number, from 1) and `ok`. A run point adds `steps` (n: every series has n + 1 values, at
-//!   t = k · step), `wall_time` [s], `log` (the FMUs' messages) and `series`: per unit, per
+//!   t = k · step), `wall_time` \[s\], `log` (the FMUs' messages) and `series`: per unit, per
 //!   variable asked for, `{"dtype": "<f8" | "<i4" | "|b1", "data": base64}`, the values as
 //!   little-endian IEEE doubles, 32-bit integers or bytes 0/1, exact to the bit. A failed point
 //!   or a bad line adds `error` (ending with the FMUs' messages), and the worker goes on; after

@@ -7,7 +7,7 @@
 //!   also away from every change of the truth ([`away_from_changes`]);
 //! - *latency* of every established response ([`latencies`]).
 //!
-//! A sequence is given as parallel slices: the time of each sample [s], the truth and the
+//! A sequence is given as parallel slices: the time of each sample \[s\], the truth and the
 //! identified class. Every function panics when the slices differ in length (a caller's bug).
 
 use core::ops::Range;
@@ -31,14 +31,14 @@ pub fn stretches<C: PartialEq>(truth: &[C]) -> Vec<Range<usize>> {
     out
 }
 
-/// The samples at or after `warmup` [s].
+/// The samples at or after `warmup` \[s\].
 pub fn after_warmup(time: &[f64], warmup: f64) -> Vec<bool> {
     time.iter().map(|&t| t >= warmup).collect()
 }
 
-/// The samples counted by the validation's accuracy: at or after `warmup` [s] and away from
-/// every change of the truth, from `before` [s] ahead of it (one truth window: the truth is a
-/// trailing-window estimate of its own, so it changes late) to `after` [s] past it, exclusive
+/// The samples counted by the validation's accuracy: at or after `warmup` \[s\] and away from
+/// every change of the truth, from `before` \[s\] ahead of it (one truth window: the truth is a
+/// trailing-window estimate of its own, so it changes late) to `after` \[s\] past it, exclusive
 /// (one analysis window: the identifier cannot report a response before it has seen a window
 /// of it). A change is at the time of the first sample of the new truth.
 pub fn away_from_changes<C: PartialEq>(
@@ -86,7 +86,7 @@ pub enum Latency {
     Transient,
     /// An established response the identified class never settled on before it ended.
     Never,
-    /// An established response reported this long [s] after the stretch's origin.
+    /// An established response reported this long \[s\] after the stretch's origin.
     After(f64),
 }
 
@@ -95,14 +95,14 @@ pub enum Latency {
 pub struct Response {
     /// The response the truth shows over the stretch.
     pub class: OrbitClass,
-    /// Where the latency is measured from [s]: the drop (the first sample) for the first
+    /// Where the latency is measured from \[s\]: the drop (the first sample) for the first
     /// established response, the start of the stretch for every later one and for a transient.
     pub from: f64,
     pub latency: Latency,
 }
 
 /// The latency of every response of the truth, in order (stretches of no touchdown are left
-/// out). A stretch lasting at least two analysis windows (`2 · window` [s] from its first to
+/// out). A stretch lasting at least two analysis windows (`2 · window` \[s\] from its first to
 /// its last sample) is an established response: its latency runs from its origin (see
 /// [`Response::from`]) to the first sample after which the identified class equals the
 /// response until the stretch ends, which may lie before the stretch when the identifier was

@@ -456,30 +456,25 @@ impl Pair {
     pub fn simulate(&mut self, point: &Point, outputs: &Outputs) -> Result<Recorded, Error> {
         fmu_log::clear();
         let t0 = Instant::now();
-        self.coupled_run(point, outputs)
-            .map(|(steps, plant, identifier)| Recorded {
-                steps,
-                plant,
-                identifier,
+        match self.coupled_run(point, outputs) {
+            Ok(rec) => Ok(Recorded {
                 log: fmu_log::take(),
                 wall_time: t0.elapsed().as_secs_f64(),
-            })
-            .map_err(|e| {
+                ..rec
+            }),
+            Err(e) => {
                 let log = fmu_log::take();
-                if log.is_empty() {
+                Err(if log.is_empty() {
                     e
                 } else {
                     err(format!("{e}; the FMU logged: {}", log.join("; ")))
-                }
-            })
+                })
+            }
+        }
     }
 
-    #[allow(clippy::type_complexity)]
-    fn coupled_run(
-        &mut self,
-        point: &Point,
-        outputs: &Outputs,
-    ) -> Result<(usize, Vec<(String, Column)>, Vec<(String, Column)>), Error> {
+    /// The coupled run of [`Pair::simulate`], without its log and wall time.
+    fn coupled_run(&mut self, point: &Point, outputs: &Outputs) -> Result<Recorded, Error> {
         if !(point.step > 0.0 && point.stop_time > 0.0) {
             return Err(err(format!(
                 "step = {} s and stop time = {} s must be positive",
@@ -566,7 +561,13 @@ impl Pair {
                 .terminate()
                 .map_err(|e| fail(&u.name, "fmi2Terminate", e))?;
         }
-        Ok((n, p_probe.columns, i_probe.columns))
+        Ok(Recorded {
+            steps: n,
+            plant: p_probe.columns,
+            identifier: i_probe.columns,
+            log: Vec::new(),
+            wall_time: 0.0,
+        })
     }
 }
 

@@ -215,6 +215,18 @@ pub fn start_values(
         .collect()
 }
 
+/// The start value `name` of `values` as a number (a Real, or an Integer), if it is given.
+pub fn number_value(values: &[(String, Value)], name: &str) -> Option<f64> {
+    values
+        .iter()
+        .find(|(k, _)| k == name)
+        .and_then(|(_, v)| match *v {
+            Value::Real(x) => Some(x),
+            Value::Integer(i) => Some(f64::from(i)),
+            Value::Boolean(_) => None,
+        })
+}
+
 /// What to run.
 #[derive(Debug, Clone)]
 pub struct Config {

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use touchdown_cosim::{Config, Error, read_start_values, run};
+use touchdown_cosim::{Config, Error, number_value, read_start_values, run};
 
 const USAGE: &str = "usage: touchdown-cosim (--scenario NAME | --params FILE.json) [--clearance M] [--stop-time S] [--step S] [--fmu-dir DIR] [--scenario-dir DIR] [--csv FILE]\n       touchdown-cosim serve [--fmu-dir DIR]   (requests as JSON lines on stdin, docs/studies.md)";
 
@@ -133,13 +133,7 @@ fn real_main() -> Result<(), Error> {
         }
     };
     let plant_values = read_start_values(&values_file)?;
-    let plant_clearance = plant_values
-        .iter()
-        .find(|(k, _)| k == "clearance")
-        .and_then(|(_, v)| match v {
-            touchdown_cosim::Value::Real(x) => Some(*x),
-            _ => None,
-        });
+    let plant_clearance = number_value(&plant_values, "clearance");
     let cfg = Config {
         plant_fmu: fmu_dir.join("RotorTdb.fmu"),
         identifier_fmu: fmu_dir.join("OrbitIdentifier.fmu"),

@@ -26,7 +26,9 @@ use std::path::Path;
 
 use serde_json::{Map, Value as Json, json};
 
-use crate::{Column, Error, Outputs, Pair, Point, Recorded, Trace, Value, err, start_values};
+use crate::{
+    Column, Error, Outputs, Pair, Point, Recorded, Trace, Value, err, number_value, start_values,
+};
 
 /// The protocol version the ready line announces.
 pub const PROTOCOL: u32 = 1;
@@ -75,19 +77,18 @@ pub fn serve(fmu_dir: &Path, mut input: impl BufRead, mut output: impl Write) ->
         if text.is_empty() {
             continue;
         }
-        let response = match request(text, default_clearance) {
-            Err((id, error)) => failure(id, line, error),
+        let (response, failed) = match request(text, default_clearance) {
+            Err((id, error)) => (failure(id, line, error), false),
             Ok((id, point, outputs)) => match pair.simulate(&point, &outputs) {
-                Ok(rec) => success(id, line, rec),
-                Err(e) => {
-                    let response = failure(id, line, e.0);
-                    write_line(&mut output, &response).map_err(io)?;
-                    pair.renew()?;
-                    continue;
-                }
+                Ok(rec) => (success(id, line, rec), false),
+                Err(e) => (failure(id, line, e.0), true),
             },
         };
         write_line(&mut output, &response).map_err(io)?;
+        if failed {
+            // The instances may be left in any state: the next point gets fresh ones.
+            pair.renew()?;
+        }
     }
 }
 
@@ -232,18 +233,8 @@ fn request(
         None => Trace::outputs(),
         Some(r) => outputs(r).map_err(fail)?,
     };
-    let real = |values: &[(String, Value)]| {
-        values
-            .iter()
-            .find(|(k, _)| k == "clearance")
-            .and_then(|(_, v)| match *v {
-                Value::Real(x) => Some(x),
-                Value::Integer(i) => Some(f64::from(i)),
-                Value::Boolean(_) => None,
-            })
-    };
-    let clearance = real(&identifier_values)
-        .or_else(|| real(&plant_values))
+    let clearance = number_value(&identifier_values, "clearance")
+        .or_else(|| number_value(&plant_values, "clearance"))
         .or(default_clearance)
         .ok_or_else(|| {
             fail("expected a clearance for the identifier: identifier.clearance or plant.clearance (the plant FMU declares no start value)".into())

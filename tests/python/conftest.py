@@ -1,18 +1,11 @@
-"""Shared paths of the Python tests. The FMUs come from scripts/build-fmus (target/fmu), or
-from TOUCHDOWN_FMU_DIR."""
-import os
-import sys
-from pathlib import Path
-
+"""The Python tests need the FMUs of scripts/build-fmus (target/fmu, or TOUCHDOWN_FMU_DIR) and
+the touchdown package installed by scripts/setup."""
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-FMU_DIR = Path(os.environ.get("TOUCHDOWN_FMU_DIR", ROOT / "target" / "fmu"))
-SCENARIOS = ROOT / "scenarios"
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from touchdown.paths import FMU_DIR, IDENTIFIER_FMU, PLANT_FMU
 
 
 def pytest_sessionstart(session):
-    missing = [n for n in ("RotorTdb.fmu", "OrbitIdentifier.fmu") if not (FMU_DIR / n).exists()]
+    missing = [n for n in (PLANT_FMU, IDENTIFIER_FMU) if not (FMU_DIR / n).exists()]
     if missing:
         pytest.exit(f"missing {', '.join(missing)} in {FMU_DIR}: run scripts/build-fmus first", returncode=2)

@@ -12,10 +12,9 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import FMU_DIR, ROOT, SCENARIOS
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import cosim  # noqa: E402
+from touchdown import cosim, demo, scoring
+from touchdown.paths import FMU_DIR, ROOT, SCENARIOS
+from touchdown.scenarios import load_scenario
 
 PLANT = FMU_DIR / "RotorTdb.fmu"
 IDENT = FMU_DIR / "OrbitIdentifier.fmu"
@@ -85,11 +84,12 @@ def test_identifier_alone_on_a_backward_whirl():
 
 @pytest.mark.parametrize("name", ["pendulum_reference", "full_rub_seized_race"])
 def test_coupled_run_identifies_the_response(name, tmp_path):
-    values, entry = cosim.load_scenario(name)
+    values, entry = load_scenario(name)
     res = cosim.run(values, entry["identifier_clearance"], 0.6, 1e-4)
-    acc = cosim.agreement(res, warmup=0.3)
-    assert acc >= 0.95, f"{name}: agreement {acc:.3f}\n{cosim.summarize(res, 0.3)}"
-    cosim.write_csv(res, tmp_path / "out.csv")
+    c = res.columns
+    acc = scoring.accuracy(c["orbit_class"], c["orbit_truth"], scoring.after(c["time"], 0.3))
+    assert acc >= 0.95, f"{name}: agreement {acc:.3f}\n{demo.summarize(res, 0.3)}"
+    demo.write_csv(res, tmp_path / "out.csv")
     header = (tmp_path / "out.csv").read_text().splitlines()[0].split(",")
     assert {"time", "orbit_class", "orbit_truth", "x", "y"} <= set(header)
 

@@ -1,19 +1,16 @@
 """The three masters of the coupled system agree sample for sample: the fmpy FMU2Slave master
-(scripts/cosim.py), fmpy's SSP master on the SSP built by scripts/build_ssp.py, and the
-Rust-native master touchdown-cosim (through the fmi crate)."""
+(touchdown.cosim), fmpy's SSP master on the SSP built by touchdown.ssp, and the Rust-native
+master touchdown-cosim (through the fmi crate)."""
 from __future__ import annotations
 
 import csv
 import subprocess
-import sys
 
 import numpy as np
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import build_ssp  # noqa: E402
-import cosim  # noqa: E402
+from touchdown import cosim, ssp
+from touchdown.paths import ROOT
+from touchdown.scenarios import load_scenario
 
 SCENARIO = "full_rub_seized_race"
 STOP = 0.3
@@ -21,14 +18,14 @@ STEP = 1e-4
 
 
 def reference():
-    values, entry = cosim.load_scenario(SCENARIO)
+    values, entry = load_scenario(SCENARIO)
     return cosim.run(values, entry["identifier_clearance"], STOP, STEP).columns
 
 
 def test_ssp_master_matches_the_fmpy_master(tmp_path):
     ref = reference()
-    ssp = build_ssp.build(SCENARIO, tmp_path / "system.ssp", STEP)
-    r = build_ssp.simulate(ssp, STOP, STEP)
+    archive = ssp.build(SCENARIO, tmp_path / "system.ssp", STEP)
+    r = ssp.simulate(archive, STOP, STEP)
     # fmpy.ssp accumulates `time += step`, so round-off may give it one step more than n.
     n = len(ref["time"]) - 1
     assert len(r) in (n, n + 1)

@@ -13,7 +13,7 @@ import zipfile
 
 import pytest
 
-from conftest import FMU_DIR
+from touchdown.paths import FMU_DIR
 
 GLIBC_FLOOR = (2, 17)
 UNITS = [("RotorTdb", FMU_DIR / "RotorTdb.fmu"), ("OrbitIdentifier", FMU_DIR / "OrbitIdentifier.fmu")]

@@ -9,7 +9,7 @@ import multiprocessing as mp
 import numpy as np
 from fmpy import simulate_fmu
 
-from conftest import FMU_DIR, SCENARIOS
+from touchdown.paths import FMU_DIR, SCENARIOS
 
 PLANT = str(FMU_DIR / "RotorTdb.fmu")
 IDENT = str(FMU_DIR / "OrbitIdentifier.fmu")

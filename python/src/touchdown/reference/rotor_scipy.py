@@ -2,7 +2,8 @@
 
 The same 13 states and the same right-hand side as `crates/rotor-dynamics/src/model.rs`,
 integrated with `scipy.integrate.solve_ivp`, for the benchmarks in `scripts/bench` and as an
-independent cross-check of the Rust plant:
+independent cross-check of the Rust plant (tests/python/test_reference.py runs it against the
+RotorTdb FMU):
 
 * rotor: journal centre `(x, y)`, angle `θ`, their rates; the exact coupled 3×3 mass matrix
   `[[m, 0, −m e sin θ], [0, m, m e cos θ], [−m e sin θ, m e cos θ, m e² + J_c]]` solved in
@@ -32,42 +33,30 @@ tolerances the Rust plant derives from `abs_tol` (`abs_tolerances` in `integrato
 """
 from __future__ import annotations
 
-import json
 import math
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-ROOT = Path(__file__).resolve().parents[2]
+from ..fmu import parameters
+from ..paths import ROOT
+from ..scenarios import load_scenario
+
+MODEL_DESCRIPTION = ROOT / "rotor-tdb" / "modelDescription.xml"
 MIN_CLEARANCE_FRACTION = 0.05
 (IX, IY, ITH, IVX, IVY, IW, IXH, IYH, IVXH, IVYH, IWI, ITI, ITR) = range(13)
 
 
-def default_params() -> dict:
-    """Start values of the RotorTdb parameters, from its modelDescription.xml."""
-    root = ET.parse(ROOT / "rotor-tdb" / "modelDescription.xml").getroot()
-    out = {}
-    for sv in root.iter("ScalarVariable"):
-        if sv.get("causality") != "parameter":
-            continue
-        for child in sv:
-            start = child.get("start")
-            if start is None:
-                continue
-            if child.tag == "Real":
-                out[sv.get("name")] = float(start)
-            elif child.tag == "Integer":
-                out[sv.get("name")] = int(start)
-            elif child.tag == "Boolean":
-                out[sv.get("name")] = start == "true"
-    return out
+def default_params(source: Path = MODEL_DESCRIPTION) -> dict:
+    """Start values of the RotorTdb parameters, from its modelDescription.xml (or an FMU)."""
+    return dict(parameters(source))
 
 
-def scenario_params(name: str) -> dict:
-    p = default_params()
-    p.update(json.loads((ROOT / "scenarios" / f"{name}.json").read_text()))
+def scenario_params(name: str, source: Path = MODEL_DESCRIPTION) -> dict:
+    """The parameters of a reference scenario: the defaults updated with its start values."""
+    p = default_params(source)
+    p.update(load_scenario(name)[0])
     return p
 
 

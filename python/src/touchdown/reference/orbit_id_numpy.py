@@ -15,7 +15,8 @@ Both call the same `_analyse` and follow the Rust code step by step: Hann taper
 iterated clipped-mean noise floor on every second bin, parabolic peak interpolation on the
 log power, Rice-corrected mean radius, the four-cue full-rub vote, the shortfall test and the
 debounce. The benchmark checks that they give the Rust detector's decisions on the same
-signal (`scripts/bench_identifier.py`).
+signal (touchdown.bench.identifier), and tests/python/test_reference.py that they give the
+OrbitIdentifier FMU's (with `bore_estimation` = false) on a coupled run.
 
 Classes: 0 no touchdown, 1 combined rub and bouncing, 2 pendulum vibration, 3 full rub.
 """
@@ -60,9 +61,11 @@ class Settings:
     hysteresis: int = 2
 
     @staticmethod
-    def derived(clearance: float, sample_rate: float, window_len: int | None = None) -> "Settings":
-        """The defaults of `Settings::derived` (and `with_window_len` when given)."""
-        fp = math.sqrt(STANDARD_GRAVITY / clearance) / (2 * math.pi)
+    def derived(clearance: float, sample_rate: float, window_len: int | None = None,
+                pendulum_frequency: float | None = None) -> "Settings":
+        """The defaults of `Settings::derived` (`derived_with_pendulum` for a known pendulum
+        frequency, and `with_window_len` when a window is given)."""
+        fp = pendulum_frequency or math.sqrt(STANDARD_GRAVITY / clearance) / (2 * math.pi)
         if window_len is None:
             window_len = min(max(int(math.ceil(WINDOW_PENDULUM_PERIODS * sample_rate / fp)), 32), 1 << 20)
         n = fft_len(window_len)
@@ -76,6 +79,32 @@ class Settings:
             peak_threshold=math.log(n / LINE_FALSE_ALARM),
             min_line_amplitude=1e-3 * clearance,
         )
+
+    @staticmethod
+    def from_parameters(p: dict) -> "Settings":
+        """The settings OrbitIdentifier derives from its FMU parameters (`settings_from` in
+        src/lib.rs): the derived defaults for `clearance` and `sample_rate`, each replaced where
+        its parameter is not 0 ("0 derives"). The port has the Hann taper only, and measures
+        against the clearance and the sensor zero (as `bore_estimation` = false)."""
+        if p.get("taper", 1) != 1:
+            raise ValueError(f"taper = {p['taper']}: the port implements the Hann taper (1) only")
+        s = Settings.derived(float(p["clearance"]), float(p["sample_rate"]), int(p.get("window_len", 0)) or None,
+                             float(p.get("pendulum_frequency", 0.0)) or None)
+        if p.get("hop", 0) > 0:
+            s.hop = int(p["hop"])
+        for name in ("no_touchdown_ratio", "contact_ratio", "shortfall_ratio", "amplitude_split",
+                     "centroid_split", "hysteresis"):
+            if name in p:
+                setattr(s, name, type(getattr(s, name))(p[name]))
+        for name in ("split_frequency", "peak_threshold", "min_line_amplitude"):
+            if float(p.get(name, 0.0)) > 0.0:
+                setattr(s, name, float(p[name]))
+        return s
+
+    @property
+    def window_seconds(self) -> float:
+        """The analysis window [s]."""
+        return self.window_len / self.sample_rate
 
 
 def fft_len(window_len: int) -> int:

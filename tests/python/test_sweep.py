@@ -1,5 +1,6 @@
-"""The what-if sweep tool (scripts/sweep.py) and its maps (scripts/sweep_plots.py): study files,
-sampling, a tiny study on the local Dask cluster, a failing point, interruption and resume."""
+"""The what-if study engine (touchdown.study, scripts/sweep.py) and its maps
+(touchdown.plots.maps, scripts/sweep_plots.py): study files, sampling, a tiny study on the
+local Dask cluster, a failing point, interruption and resume, a cluster started apart."""
 from __future__ import annotations
 
 import json
@@ -14,12 +15,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import cosim  # noqa: E402
-import sweep  # noqa: E402
-import sweep_plots  # noqa: E402
+from touchdown import cosim, scoring
+from touchdown.paths import ROOT
+from touchdown.plots import maps
+from touchdown.scenarios import load_scenario, noise_std_for_snr
+from touchdown.study import cli, engine, spec, table
 
 TINY = ROOT / "studies" / "ci_tiny.toml"
 
@@ -34,15 +34,16 @@ def _study(tmp_path: Path, body: str, name: str = "s") -> Path:
 def tiny_table(tmp_path_factory):
     """The CI study run once on the default local cluster (2 workers)."""
     out = tmp_path_factory.mktemp("tiny") / "ci_tiny.csv"
-    assert sweep.main([str(TINY), "--out", str(out), "--workers", "2", "--no-progress"]) == 0
+    assert cli.main([str(TINY), "--out", str(out), "--workers", "2", "--no-progress"]) == 0
     return out
 
 
 @pytest.fixture(scope="module")
 def scheduler(tmp_path_factory):
     """An existing cluster, started apart as users do (`dask scheduler`, `dask worker`), in a
-    directory of its own and without this checkout on its path: the client ships the modules and
-    the FMUs. One worker with one thread, so the FMU pair is reused from point to point."""
+    directory of its own and without this checkout on its path: the workers import the installed
+    package and the client ships the FMUs. One worker with one thread, so the FMU pair is reused
+    from point to point."""
     d = tmp_path_factory.mktemp("cluster")
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     sfile = d / "scheduler.json"
@@ -97,15 +98,15 @@ def scheduler(tmp_path_factory):
 ])
 def test_study_errors_name_line_and_field(tmp_path, body, expect):
     p = _study(tmp_path, body)
-    with pytest.raises(sweep.StudyError) as e:
-        sweep.load_study(p)
+    with pytest.raises(spec.StudyError) as e:
+        spec.load_study(p)
     msg = str(e.value)
     assert msg.startswith(str(p)), msg
     assert (f"{p}{expect}" if expect.startswith(":") else expect) in msg, msg
 
 
 def test_grid_and_latin_hypercube(tmp_path):
-    grid = sweep.load_study(_study(tmp_path, """
+    grid = spec.load_study(_study(tmp_path, """
         [plant.unbalance]
         min = 1e-6
         max = 1e-4
@@ -116,12 +117,12 @@ def test_grid_and_latin_hypercube(tmp_path):
         [noise]
         snr_db = 20
     """, "grid"))
-    pts = sweep.points(grid)
+    pts = spec.points(grid)
     assert len(pts) == 6
     assert [p["plant.unbalance"] for p in pts[::2]] == pytest.approx([1e-6, 1e-5, 1e-4])
-    t = sweep.tasks(grid)[0]["inputs"]
+    t = spec.tasks(grid)[0]["inputs"]
     assert t["identifier"] == {"hysteresis": 1, "clearance": 2.5e-4, "sample_rate": pytest.approx(1e4)}
-    assert t["plant"]["sensor_noise_std"] == pytest.approx(cosim.noise_std_for_snr(20, 2.5e-4))
+    assert t["plant"]["sensor_noise_std"] == pytest.approx(noise_std_for_snr(20, 2.5e-4))
 
     body = """
         [sampling]
@@ -138,8 +139,8 @@ def test_grid_and_latin_hypercube(tmp_path):
         [plant.clearance]
         values = [2e-4, 3e-4]
     """
-    lhs = sweep.load_study(_study(tmp_path, body, "lhs"))
-    a, b = sweep.tasks(lhs), sweep.tasks(lhs)
+    lhs = spec.load_study(_study(tmp_path, body, "lhs"))
+    a, b = spec.tasks(lhs), spec.tasks(lhs)
     assert [x["point_id"] for x in a] == [x["point_id"] for x in b], "seeded: the same points"
     mu = np.array([x["varied"]["plant.friction_coefficient"] for x in a])
     e = np.array([x["varied"]["plant.unbalance"] for x in a])
@@ -148,13 +149,13 @@ def test_grid_and_latin_hypercube(tmp_path):
     assert sorted(np.floor(np.log(e / 1e-7) / np.log(1e3) * 40).astype(int)) == list(range(40))
     # The identifier follows the point's plant clearance unless told otherwise.
     assert all(x["inputs"]["identifier"]["clearance"] == x["varied"]["plant.clearance"] for x in a)
-    other = sweep.load_study(_study(tmp_path, body.replace("seed = 7", "seed = 8"), "lhs8"))
-    assert sweep.tasks(other)[0]["point_id"] != a[0]["point_id"]
+    other = spec.load_study(_study(tmp_path, body.replace("seed = 7", "seed = 8"), "lhs8"))
+    assert spec.tasks(other)[0]["point_id"] != a[0]["point_id"]
 
 
 def test_example_study_loads():
-    s = sweep.load_study(ROOT / "studies" / "friction_unbalance.toml")
-    assert len(sweep.tasks(s)) == 320 and s.param_columns == ["plant.friction_coefficient", "plant.unbalance"]
+    s = spec.load_study(ROOT / "studies" / "friction_unbalance.toml")
+    assert len(spec.tasks(s)) == 320 and s.param_columns == ["plant.friction_coefficient", "plant.unbalance"]
     assert not s.warnings
 
 
@@ -162,7 +163,7 @@ def test_example_study_loads():
 
 
 def test_tiny_study_on_the_local_cluster(tiny_table):
-    rows = sweep.read_table(tiny_table)
+    rows = table.read_table(tiny_table)
     assert len(rows) == 6 and len({r["point_id"] for r in rows}) == 6
     ok = [r for r in rows if r["status"] == "ok"]
     bad = [r for r in rows if r["status"] == "error"]
@@ -174,23 +175,25 @@ def test_tiny_study_on_the_local_cluster(tiny_table):
     truth = {(float(r["plant.unbalance"]), float(r["plant.friction_coefficient"])): int(r["truth_class"]) for r in ok}
     assert truth[(1e-6, 0.1)] == 2 and truth[(1e-5, 0.1)] == 1, truth
     for r in ok:
-        shares = [float(r[f"truth_share_{k}"]) for k in sweep.CLASS_KEYS]
+        shares = [float(r[f"truth_share_{k}"]) for k in scoring.CLASS_KEYS]
         assert sum(shares) == pytest.approx(1.0)
         assert 0 <= float(r["accuracy"]) <= 1
         assert float(r["peak_contact_force"]) > 0 and float(r["peak_tdb_temperature"]) > 293
         assert 0 < float(r["final_speed"]) < 1256.7
     # Every point is the coupled co-simulation of cosim.run, sample for sample.
     r = next(r for r in ok if float(r["plant.unbalance"]) == 1e-6 and float(r["plant.friction_coefficient"]) == 0.3)
-    values, _ = cosim.load_scenario("pendulum_reference")
+    values, _ = load_scenario("pendulum_reference")
     res = cosim.run(dict(values, unbalance=1e-6, friction_coefficient=0.3), 2.5e-4, 0.3, 1e-4)
-    assert float(r["accuracy"]) == pytest.approx(cosim.agreement(res, 0.15), abs=1e-9)
+    c = res.columns
+    accuracy = scoring.accuracy(c["orbit_class"], c["orbit_truth"], scoring.after(c["time"], 0.15))
+    assert float(r["accuracy"]) == pytest.approx(accuracy, abs=1e-9)
     assert float(r["peak_contact_force"]) == pytest.approx(res.columns["contact_force"].max(), rel=1e-9)
     assert float(r["final_speed"]) == pytest.approx(res.columns["speed"][-1], rel=1e-9)
 
 
 def test_rerun_computes_nothing(tiny_table, capsys):
     before = tiny_table.read_bytes()
-    assert sweep.main([str(TINY), "--out", str(tiny_table), "--no-progress"]) == 0
+    assert cli.main([str(TINY), "--out", str(tiny_table), "--no-progress"]) == 0
     assert "nothing to compute" in capsys.readouterr().out
     assert tiny_table.read_bytes() == before
 
@@ -205,10 +208,10 @@ def test_failed_initialisation_then_reuse(tmp_path, scheduler):
         [plant.initial_x]
         values = [0.0, 1e-3, 0.0001]
     """)
-    s = sweep.load_study(p)
-    summary = sweep.run_study(s, scheduler=scheduler, progress=False, log=lambda *a: None)
+    s = spec.load_study(p)
+    summary = engine.run_study(s, scheduler=scheduler, progress=False, log=lambda *a: None)
     assert summary["computed"] == 3 and summary["failed"] == 1
-    rows = {float(r["plant.initial_x"]): r for r in sweep.read_table(s.output)}
+    rows = {float(r["plant.initial_x"]): r for r in table.read_table(s.output)}
     assert rows[1e-3]["status"] == "error"
     assert "ExitInitializationMode" in rows[1e-3]["error"] and "clearance" in rows[1e-3]["error"]
     assert rows[0.0]["status"] == "ok" and rows[1e-4]["status"] == "ok"
@@ -242,20 +245,20 @@ def test_interrupt_then_resume(tmp_path, scheduler):
     assert proc.returncode == 130, err
     assert "resume" in err
     first = out.read_bytes()
-    done = len(sweep.read_table(out))
+    done = len(table.read_table(out))
     assert 3 <= done < 24, "interrupted part way"
     with out.open("ab") as f:
         f.write(b"0123456789abcdef,7,5e-06,0.2,1,0.0")  # a row cut short by a crash
-    s = sweep.load_study(p)
+    s = spec.load_study(p)
     lines = []
-    summary = sweep.run_study(s, scheduler=scheduler, progress=False, log=lines.append)
+    summary = engine.run_study(s, scheduler=scheduler, progress=False, log=lines.append)
     assert any("dropped an unfinished last line" in line for line in lines)
     assert summary["already_done"] == done and summary["computed"] == 24 - done
     data = out.read_bytes()
     assert data.startswith(first), "finished rows are never rewritten"
-    rows = sweep.read_table(out)
+    rows = table.read_table(out)
     assert len(rows) == 24 and len({r["point_id"] for r in rows}) == 24
-    assert {r["point_id"] for r in rows} == {t["point_id"] for t in sweep.tasks(s)}
+    assert {r["point_id"] for r in rows} == {t["point_id"] for t in spec.tasks(s)}
     assert all(r["status"] == "ok" for r in rows)
 
 
@@ -265,14 +268,14 @@ def test_other_table_is_refused(tmp_path, tiny_table):
         values = [2e-4]
     """)
     with pytest.raises(SystemExit, match="other columns"):
-        sweep.run_study(sweep.load_study(p, tiny_table), workers=1, progress=False)
+        engine.run_study(spec.load_study(p, tiny_table), workers=1, progress=False)
 
 
 # --- plots -------------------------------------------------------------------------------------
 
 
 def test_maps_from_the_table(tiny_table, tmp_path, capsys):
-    assert sweep_plots.main([str(TINY), "--table", str(tiny_table), "--out-dir", str(tmp_path)]) == 0
+    assert maps.main([str(TINY), "--table", str(tiny_table), "--out-dir", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "6 points of 6, 4 ok, 2 failed" in out and "bouncing 2, pendulum 2" in out
     for kind in ("regimes", "accuracy", "latency", "confusion"):

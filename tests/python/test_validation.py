@@ -1,6 +1,6 @@
-"""A reduced form of the validation study (scripts/validation.py --quick: noise-free and 20 dB,
-one seed, 0.6 s runs of every reference scenario in scenarios/index.json, and the reduced
-robustness set). It asserts the structure of what the study reports (every cell present, every
+"""A reduced form of the validation study (touchdown.validation through scripts/validation.py
+--quick: noise-free and 20 dB, one seed, 0.6 s runs of every reference scenario in
+scenarios/index.json, and the reduced robustness set). It asserts the structure of what the study reports (every cell present, every
 accuracy in [0, 1], the document's sections and plots) and one claim: the perfect installation,
 noise-free, at least 99 % in every scenario apart from a limit the generated document itself
 records. The other figures (noise, imperfections, targets) are printed (pytest -s), not
@@ -10,7 +10,7 @@ import math
 import subprocess
 import sys
 
-from conftest import ROOT, SCENARIOS
+from touchdown.paths import ROOT, SCENARIOS
 
 QUICK_CONDITIONS = ["ideal", "eps-20", "eps+20", "offset045", "offset225", "gains0.9x1.1", "runout0.05",
                     "combined-20@045"]

@@ -1,12 +1,13 @@
-#!/usr/bin/env python3
 """Co-simulation benchmark: RotorTdb -> OrbitIdentifier under three masters, and memory.
 
-    bench_cosim.py TOUCHDOWN_COSIM_BINARY OUT.json [--quick]
+    touchdown-bench cosim TOUCHDOWN_COSIM_BINARY OUT.json [--quick]
 
-* fmpy master: `cosim.run` (scripts/cosim.py; records 25 outputs per step), and a lean fmpy
-  loop that only exchanges x, y and steps both units (the floor of an fmpy master);
+* fmpy master: `touchdown.cosim.run` (the demo's master; records 25 outputs per step), the
+  same loop recording what the Rust master records, read as it reads it, and the same loop
+  recording nothing, only exchanging x, y and stepping both units (the floor of an fmpy
+  master);
 * Rust-native master: the `touchdown-cosim` binary (fmi crate);
-* fmpy.ssp: `build_ssp.simulate` on the SSP of the same system.
+* fmpy.ssp: `touchdown.ssp.simulate` on the SSP of the same system.
 At 1, 10 and 100 kHz communication rate (the identifier samples at the same rate). The
 fixed cost (unpacking, instantiation) of the Rust master and of fmpy.ssp is removed by
 also running 10 steps and taking the difference. A cProfile of the fmpy master at 10 kHz
@@ -17,20 +18,19 @@ from __future__ import annotations
 
 import cProfile
 import json
-import os
 import pstats
 import re
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import build_ssp  # noqa: E402
-import cosim  # noqa: E402
+from .. import cosim, ssp as build_ssp
+from ..cosim import System
+from ..scenarios import load_scenario
 
 SCENARIO = "pendulum_reference"
+MIRROR_REALS = ["mean_radius_ratio", "dominant_frequency", "whirl_frequency"]
 
 
 def rss_kib(pid: int | str = "self") -> tuple[int, int]:
@@ -54,44 +54,24 @@ def rust_master(binary: str, stop: float, step: float, reps: int = 3) -> float:
 
 
 def lean_fmpy(values: dict, clearance: float, stop: float, step: float, rss_every: int = 0, mirror: bool = False):
-    """The smallest fmpy master: per step get x, y; set them; two doStep calls. `mirror`
-    adds what the Rust master records per step (plant x, y and orbit_truth; identifier
-    orbit_class and three Reals; 4 more FMI calls), so the loop is the Rust master's, call
-    for call, in Python."""
-    plant = cosim.Unit(cosim.FMU_DIR / "RotorTdb.fmu", "plant")
-    ident = cosim.Unit(cosim.FMU_DIR / "OrbitIdentifier.fmu", "identifier")
+    """The smallest fmpy master: the loop of touchdown.cosim recording nothing (per step get
+    x, y; set them; two doStep calls). `mirror` records what the Rust master records per step
+    (plant x, y and orbit_truth; identifier orbit_class and three Reals; 4 more FMI calls, x
+    and y read again rather than taken from the coupling), so the loop is the Rust master's,
+    call for call, in Python. `rss_every` samples the process's memory every that many steps."""
     samples = []
-    try:
-        for u in (plant, ident):
-            u.fmu.setupExperiment(startTime=0.0, stopTime=stop)
-        plant.set_start_values(values)
-        ident.set_start_values({"clearance": clearance, "sample_rate": 1.0 / step})
-        for u in (plant, ident):
-            u.fmu.enterInitializationMode()
-            u.fmu.exitInitializationMode()
-        xy = [plant.vars["x"].valueReference, plant.vars["y"].valueReference]
-        xin = [ident.vars["x"].valueReference, ident.vars["y"].valueReference]
-        n = int(round(stop / step))
-        p, i = plant.fmu, ident.fmu
-        truth = [plant.vars["orbit_truth"].valueReference]
-        cls = [ident.vars["orbit_class"].valueReference]
-        reals = [ident.vars[v].valueReference for v in ("mean_radius_ratio", "dominant_frequency", "whirl_frequency")]
-        trace = []
+    with System() as s:
+        s.start(stop, values, [{"clearance": clearance, "sample_rate": 1.0 / step}])
+        ident = s.identifiers[0]
+        record = {s.plant: ["x", "y", "orbit_truth"], ident: ["orbit_class", *MIRROR_REALS]} if mirror else None
         t0 = time.perf_counter()
-        for k in range(n):
-            t = k * step
-            i.setReal(xin, p.getReal(xy))
-            p.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-            i.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-            if mirror:
-                trace.append((p.getReal(xy), p.getInteger(truth), i.getInteger(cls), i.getReal(reals)))
-            if rss_every and k % rss_every == 0:
-                samples.append(((k + 1) * step, time.perf_counter() - t0, *rss_kib()))
-        wall = time.perf_counter() - t0
-    finally:
-        plant.free()
-        ident.free()
-    return wall, samples
+
+        def sample(k: int):
+            samples.append(((k + 1) * step, time.perf_counter() - t0, *rss_kib()))
+
+        tr = s.run(stop, step, record=record, feed_from_record=False, every=max(rss_every, 1),
+                   on_step=sample if rss_every else None)
+    return tr.wall_time, samples
 
 
 def profile_fmpy(values: dict, clearance: float, stop: float, step: float) -> dict:
@@ -118,7 +98,7 @@ def profile_fmpy(values: dict, clearance: float, stop: float, step: float) -> di
 
     return {"steps": n, "total_tottime_s": total, "top": rows[:15], "fmi_calls": fmi,
             "doStep_cumtime_s": cum(r"fmi2\.py:doStep"),
-            "record_cumtime_s": cum(r"cosim\.py:record")}
+            "record_cumtime_s": cum(r"cosim\.py:take")}
 
 
 def perf_rust(binary: str, stop: float, step: float) -> dict | None:
@@ -143,10 +123,8 @@ def perf_rust(binary: str, stop: float, step: float) -> dict | None:
     return {"stop_time": stop, "step": step, "dso_percent": shares}
 
 
-def main() -> int:
-    binary, out_path = sys.argv[1], Path(sys.argv[2])
-    quick = "--quick" in sys.argv
-    values, entry = cosim.load_scenario(SCENARIO)
+def run(binary: str, out_path: Path, quick: bool) -> int:
+    values, entry = load_scenario(SCENARIO)
     clearance = entry["identifier_clearance"]
     rates = {1e3: 2.0, 1e4: 1.0, 1e5: 0.2} if not quick else {1e3: 0.5, 1e4: 0.2, 1e5: 0.03}
     results = []
@@ -227,7 +205,3 @@ def main() -> int:
     out_path.write_text(json.dumps({"scenario": SCENARIO, "rates": results, "profile": prof, "rust_profile": rust_prof, "memory": memory,
                                     "fmpy_version": __import__("fmpy").__version__}, indent=1))
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

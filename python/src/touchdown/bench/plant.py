@@ -1,28 +1,24 @@
-#!/usr/bin/env python3
 """Plant benchmark: the Rust plant against the SciPy solve_ivp port of the same equations.
 
-    bench_plant.py RUST_BENCH_BINARY OUT.json [--quick]
+    touchdown-bench plant RUST_BENCH_BINARY OUT.json [--quick]
 
 Runs the Rust `reference_compare` bench binary of crate rotor-dynamics (comparison run,
 real-time factor per scenario, stiffness and simulated-time sweeps), then
-`reference/rotor_scipy.py` on the same scenario, time span, output grid and tolerances with
+touchdown.reference.rotor_scipy on the same scenario, time span, output grid and tolerances with
 RK45 and LSODA (and, in the full mode, DOP853 and BDF), and the agreement of the
 trajectories over the first impacts.
 """
 from __future__ import annotations
 
 import json
-import math
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent / "reference"))
-import rotor_scipy as rs  # noqa: E402
+from ..reference import rotor_scipy as rs
 
 SCENARIO = "pendulum_reference"
 DT_OUT = 1e-4  # the co-simulation's default communication step
@@ -51,9 +47,7 @@ def agreement(t, rust, py, clearance, pen) -> dict:
     }
 
 
-def main() -> int:
-    rust_bin, out_path = sys.argv[1], Path(sys.argv[2])
-    quick = "--quick" in sys.argv
+def run(rust_bin: str, out_path: Path, quick: bool) -> int:
     t_cmp = 0.1 if quick else 1.0
     stiff = [2e9, 6e9, 2e10, 6e10, 2e11, 6e11]
     times = [0.1, 0.3, 1.0] + ([] if quick else [3.0])
@@ -124,7 +118,3 @@ def main() -> int:
     out["second"] = res2
     out_path.write_text(json.dumps(out, indent=1))
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

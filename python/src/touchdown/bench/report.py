@@ -1,7 +1,8 @@
-#!/usr/bin/env python3
-"""Writes docs/benchmarks.md and its plots from the results of scripts/bench.
+"""Writes docs/benchmarks.md and its plots from the results of scripts/bench (the JSON files
+of touchdown.bench.identifier, .plant and .cosim, criterion's estimates, the load and the run
+time), one function per section of the page.
 
-    bench_report.py RESULTS_DIR DOCS_DIR [--quick]
+    touchdown-bench report RESULTS_DIR DOCS_DIR [--quick]
 """
 from __future__ import annotations
 
@@ -11,15 +12,12 @@ import os
 import platform
 import re
 import subprocess
-import sys
+from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.ticker  # noqa: E402
-import numpy as np  # noqa: E402
+from ..plots import bench as plots
 
 TARGETS = {"id_vec": 10.0, "id_stream": 30.0, "plant_rk45": 100.0, "plant_best": 20.0, "cosim": 20.0}
 
@@ -86,177 +84,35 @@ def summary_rows(ident: dict, plant: dict, co: dict) -> list:
     return rows
 
 
-def main() -> int:
-    res, docs = Path(sys.argv[1]), Path(sys.argv[2])
-    quick = "--quick" in sys.argv
-    figs = docs / "benchmarks"
-    figs.mkdir(parents=True, exist_ok=True)
-    ident = json.loads((res / "identifier.json").read_text())
-    plant = json.loads((res / "plant.json").read_text())
-    co = json.loads((res / "cosim.json").read_text())
-    m = machine()
-    load0 = (res / "load_start.txt").read_text().split()[:3]
-    load1 = (res / "load_end.txt").read_text().split()[:3]
-    runtime = int((res / "runtime_s.txt").read_text())
-    # The time of the measurements (the start of the scripts/bench run), not of this report.
-    today = dt.datetime.fromtimestamp((res / "load_start.txt").stat().st_mtime, dt.timezone.utc).strftime(
-        "%Y-%m-%d %H:%M UTC")
-    import fmpy
-    import scipy
 
-    # The previous run's figures (if any), to show how much the ratios move between runs.
-    prev = None
-    prev_file = figs / "results.json"
-    if prev_file.exists():
-        try:
-            old = json.loads(prev_file.read_text())
-            if old.get("date") == today:  # the same measurements, reported again
-                raise ValueError
-            prev = {"date": old["date"], "quick": old.get("quick"),
-                    "rows": summary_rows(old["identifier"], old["plant"], old["cosim"])}
-        except (KeyError, ValueError, TypeError, StopIteration):
-            prev = None
+@dataclass
+class Run:
+    """One run of scripts/bench: its results and the figures several sections use. Each
+    section of the page below writes its lines with `w`."""
 
-    # ---- figures of merit -----------------------------------------------------------------
-    r_ns = ident["rust"]["per_sample_ns"]
-    v_ns = ident["numpy"]["vectorised_per_sample_ns"]
-    s_ns = ident["numpy"]["streaming_per_sample_ns"]
-    pr = plant["rust"]
-    rk = plant["scipy"]["RK45"]
-    best = plant["scipy_best"]
-    bs = plant["scipy"][best]
-    rows = summary_rows(ident, plant, co)
-    misses = [r for r in rows if r[3] < r[4]]
+    res: Path
+    quick: bool
+    ident: dict
+    plant: dict
+    co: dict
+    machine: dict
+    load0: list
+    load1: list
+    runtime: int
+    today: str
+    prev: dict | None
 
-    # ---- plots -----------------------------------------------------------------------------
-    fig, ax = plt.subplots(figsize=(8, 3.8))
-    labels = ["id vs NumPy\nvectorised", "id vs NumPy\nstreaming", "plant vs\nRK45", f"plant vs\n{best} (best)"] + [
-        f"master\n{r['rate_hz'] / 1e3:g} kHz" for r in co["rates"]]
-    vals = [row[3] for row in rows]
-    tg = [row[4] for row in rows]
-    colors = ["C2" if v >= t else "C3" for v, t in zip(vals, tg)]
-    x = np.arange(len(vals))
-    ax.bar(x, vals, color=colors)
-    ax.scatter(x, tg, marker="_", s=900, color="k", zorder=3, label="target")
-    for xi, v in zip(x, vals):
-        ax.text(xi, v * 1.08, f"{v:.0f}×", ha="center", fontsize=8)
-    ax.set_yscale("log")
-    ax.set_xticks(x, labels, fontsize=8)
-    ax.set_ylabel("speed-up of the Rust code (×)")
-    ax.set_title("Speed-ups measured in one run (green: target met, red: missed)")
-    ax.legend(fontsize=8, loc="upper left")
-    fig.tight_layout()
-    fig.savefig(figs / "ratios.png", dpi=110)
-    plt.close(fig)
+    @property
+    def r_ns(self) -> float:
+        return self.ident["rust"]["per_sample_ns"]
 
-    sw = ident["rust"]["window_sweep"]
-    psw = ident["numpy"]["window_sweep"]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
-    L = [s["window_len"] for s in sw]
-    a1.loglog(L, [s["per_sample_ns"] for s in sw], "o-", label="Rust, mean per sample")
-    a1.loglog([s["window_len"] for s in psw], [s["vectorised_per_sample_ns"] for s in psw], "s-",
-              label="NumPy vectorised")
-    a1.loglog([s["window_len"] for s in psw], [s["streaming_per_sample_ns"] for s in psw], "^-",
-              label="NumPy streaming")
-    a1.set_xlabel("window length [samples] (hop = L/6)")
-    a1.set_ylabel("time per sample [ns]")
-    a1.set_title("identifier cost per sample")
-    a1.legend(fontsize=7)
-    a2.loglog(L, [s["hop_push_ns"] for s in sw], "o-", label="hop push: copy + FFT")
-    a2.loglog(L, [s["finish_push_ns"] for s in sw], "s-", label="next push: spectra + decision")
-    nlogn = np.array([s["fft_len"] * np.log2(s["fft_len"]) for s in sw])
-    a2.loglog(L, nlogn * sw[2]["hop_push_ns"] / nlogn[2], "k:", label="∝ N log N")
-    a2.set_xlabel("window length [samples]")
-    a2.set_ylabel("time of one push [ns]")
-    a2.set_title("Rust: the two halves of an analysis")
-    a2.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(figs / "identifier_window.png", dpi=110)
-    plt.close(fig)
+    @property
+    def rows(self) -> list:
+        return summary_rows(self.ident, self.plant, self.co)
 
-    fig, ax = plt.subplots(figsize=(8, 3.4))
-    ag = plant["agreement"]
-    ax.semilogy(ag["t_series"], np.maximum(ag["d_series"], 1e-9), label=f"{plant['scenario']}")
-    ag2 = plant["second"]["agreement"]
-    ax.semilogy(ag2["t_series"], np.maximum(ag2["d_series"], 1e-9), label=plant["second"]["scenario"])
-    ax.axhline(0.01, color="k", ls=":", lw=0.8, label="1 % of the clearance")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("|p_Rust − p_SciPy| / c")
-    ax.set_title("Rust plant vs SciPy RK45 port: distance between the rotor centres")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(figs / "plant_agreement.png", dpi=110)
-    plt.close(fig)
-
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
-    st = plant["stiffness"]
-    a1.loglog([s["contact_stiffness"] for s in st], [s["wall_s"] * 1e3 / s["stop_time"] for s in st], "o-",
-              label="Rust plant (0.2 s, 1 ms steps, integration only)")
-    if "scipy_stiffness" in plant:
-        ss = plant["scipy_stiffness"]
-        a1.loglog([s["contact_stiffness"] for s in ss], [s["wall_s"] * 1e3 / s["stop_time"] for s in ss], "^-",
-                  label=f"SciPy {best} (0.2 s, 1 ms grid)")
-    a1.set_xlabel("contact stiffness K [N/m^1.5]")
-    a1.set_ylabel("wall time per simulated second [ms]")
-    a1.set_title(f"{plant['scenario']}: cost against stiffness")
-    a1.legend(fontsize=7)
-    for name in dict.fromkeys(s["scenario"] for s in plant["sim_time"]):
-        pts = [s for s in plant["sim_time"] if s["scenario"] == name]
-        a2.loglog([s["stop_time"] for s in pts], [s["wall_s"] * 1e3 for s in pts], "o-", label=name)
-    tt = np.array([0.1, 3.0])
-    a2.loglog(tt, tt * 30, "k:", label="∝ simulated time")
-    a2.set_xlabel("simulated time [s]")
-    a2.set_ylabel("wall time [ms]")
-    a2.set_title("Rust plant, 1 ms steps, integration only")
-    a2.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(figs / "plant_scaling.png", dpi=110)
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    rates = [r["rate_hz"] for r in co["rates"]]
-    for key, label in [("fmpy", "fmpy master (scripts/cosim.py)"), ("fmpy_mirror", "fmpy, the Rust master's loop"),
-                       ("fmpy_lean", "lean fmpy loop (x, y, doStep)"),
-                       ("ssp", "fmpy.ssp"), ("rust", "Rust-native master (touchdown-cosim)")]:
-        if all(f"{key}_us_per_step" in r for r in co["rates"]):
-            ax.loglog(rates, [r[f"{key}_us_per_step"] for r in co["rates"]], "o-", label=label)
-    ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    ax.set_xlabel("communication rate [Hz]")
-    ax.set_ylabel("wall time per communication step [µs]")
-    ax.set_title(f"RotorTdb → OrbitIdentifier, {co['scenario']}")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(figs / "cosim.png", dpi=110)
-    plt.close(fig)
-
-    mem = co["memory"]
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.4))
-    rs = np.array(mem["rust_samples"]) if mem["rust_samples"] else np.zeros((0, 3))
-    if len(rs):
-        frac = np.clip(rs[:, 0] / max(mem["rust_wall_s"], 1e-9), 0, 1)
-        trace = frac * mem["steps"] * mem["trace_bytes_per_step"] / 1024
-        a1.plot(frac * mem["stop_time"], rs[:, 1] / 1024, label="VmRSS")
-        a1.plot(frac * mem["stop_time"], (rs[:, 1] - trace) / 1024, label="VmRSS − its trace (56 B/step)")
-    a1.set_xlabel("simulated time [s] (≈ wall-time fraction × stop time)")
-    a1.set_ylabel("RSS [MiB]")
-    a1.set_ylim(bottom=0)
-    a1.set_title("Rust master (touchdown-cosim)")
-    a1.legend(fontsize=7)
-    ls = np.array(mem["lean_fmpy_samples"])
-    if len(ls):
-        a2.plot(ls[:, 0], ls[:, 2] / 1024, label="VmRSS of the Python process")
-    a2.set_ylim(bottom=0)
-    a2.set_xlabel("simulated time [s]")
-    a2.set_title("lean fmpy loop, no record")
-    a2.legend(fontsize=7)
-    fig.suptitle(f"Memory of a {mem['stop_time']:g} s co-simulation at {1 / mem['step'] / 1e3:g} kHz", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(figs / "memory.png", dpi=110)
-    plt.close(fig)
-
-    def plant_alone(rate: float) -> float | None:
+    def plant_alone(self, rate: float) -> float | None:
         """µs of plant integration per communication step at `rate`, from the RTF table."""
+        plant, co = self.plant, self.co
         r = next((r for r in plant["rtf"] if r["scenario"] == co["scenario"]), None)
         if r is None:
             return None
@@ -266,9 +122,49 @@ def main() -> int:
         # The RTF runs read the outputs once per point: take that call out.
         return 1e6 / (r[key] * rate) - plant["rust"].get("outputs_ns", 0.0) / 1e3
 
-    # ---- document ----------------------------------------------------------------------------
-    L = []
-    w = L.append
+    def oid_factor(self) -> float | None:
+        """The OrbitIdentifier FMU's time per communication step (perf) over the detector's push."""
+        rp = self.co.get("rust_profile")
+        oid = rp.get("dso_percent", {}).get("OrbitIdentifier.so") if rp else None
+        rr = next((r for r in self.co["rates"] if r["rate_hz"] == 1e4), None)
+        if oid and rr:
+            return oid / 100 * rr["rust_us_per_step"] * 1e3 / self.r_ns
+        return None
+
+
+def load(res: Path, docs: Path, quick: bool) -> Run:
+    """The results in `res`, and the previous run's figures (if any) from docs/benchmarks."""
+    ident = json.loads((res / "identifier.json").read_text())
+    plant = json.loads((res / "plant.json").read_text())
+    co = json.loads((res / "cosim.json").read_text())
+    load0 = (res / "load_start.txt").read_text().split()[:3]
+    load1 = (res / "load_end.txt").read_text().split()[:3]
+    runtime = int((res / "runtime_s.txt").read_text())
+    # The time of the measurements (the start of the scripts/bench run), not of this report.
+    today = dt.datetime.fromtimestamp((res / "load_start.txt").stat().st_mtime, dt.timezone.utc).strftime(
+        "%Y-%m-%d %H:%M UTC")
+    # The previous run's figures (if any), to show how much the ratios move between runs.
+    prev = None
+    prev_file = docs / "benchmarks" / "results.json"
+    if prev_file.exists():
+        try:
+            old = json.loads(prev_file.read_text())
+            if old.get("date") == today:  # the same measurements, reported again
+                raise ValueError
+            prev = {"date": old["date"], "quick": old.get("quick"),
+                    "rows": summary_rows(old["identifier"], old["plant"], old["cosim"])}
+        except (KeyError, ValueError, TypeError, StopIteration):
+            prev = None
+    return Run(res, quick, ident, plant, co, machine(), load0, load1, runtime, today, prev)
+
+
+def header_and_summary(r: Run, w):
+    """The title, the machine and the summary table."""
+    import fmpy
+    import scipy
+
+    quick, today, runtime, m, load0, load1, prev, rows = (r.quick, r.today, r.runtime, r.machine, r.load0, r.load1,
+                                                         r.prev, r.rows)
     w("# Benchmarks")
     w("")
     w("<!-- Generated by scripts/bench; do not edit by hand. -->")
@@ -310,7 +206,13 @@ def main() -> int:
     w("![speed-ups against their targets](benchmarks/ratios.png)")
     w("")
 
-    # Identifier.
+
+def identifier_section(r: Run, w):
+    """The identifier against its NumPy ports."""
+    ident, res, r_ns = r.ident, r.res, r.r_ns
+    v_ns = ident["numpy"]["vectorised_per_sample_ns"]
+    s_ns = ident["numpy"]["streaming_per_sample_ns"]
+    sw = ident["rust"]["window_sweep"]
     st = ident["rust"]["settings"]
     lat = ident["rust"]["latency"]
     agv = ident["agreement"]["vectorised"]
@@ -319,9 +221,9 @@ def main() -> int:
     w("")
     w(f"Settings: `Settings::derived(0.25 mm, 10 kHz)`: window {st['window_len']} samples, FFT {st['fft_len']}, "
       f"hop {st['hop']}. Signal: {ident['signal']['samples']} samples ({ident['signal']['seconds']:g} s at 10 kHz) of "
-      f"{ident['signal']['episodes']}, made by `scripts/bench_identifier.py`; the same array goes to the Rust bench "
+      f"{ident['signal']['episodes']}, made by `touchdown.bench.identifier`; the same array goes to the Rust bench "
       "binary (`crates/orbit-id/benches/reference_compare.rs`) and to the NumPy ports "
-      "(`scripts/reference/orbit_id_numpy.py`, the reference implementations of the algorithm).")
+      "(`touchdown.reference.orbit_id_numpy`, the reference implementations of the algorithm).")
     w("")
     w("| implementation (best of: Rust 15, vectorised 5, streaming 2 runs; quick mode fewer) | time per sample | whole signal |")
     w("| --- | --- | --- |")
@@ -404,13 +306,17 @@ def main() -> int:
     w("![identifier cost against window length](benchmarks/identifier_window.png)")
     w("")
 
-    # Plant.
+
+def plant_section(r: Run, w):
+    """The plant against its SciPy port."""
+    plant = r.plant
+    pr, rk, best = plant["rust"], plant["scipy"]["RK45"], plant["scipy_best"]
     w("## Plant")
     w("")
     w(f"Scenario `{plant['scenario']}` (drop from the centre, impacts, then pendulum vibration), "
       f"{plant['stop_time']:g} s simulated, outputs every {plant['dt_out'] * 1e3:g} ms (the co-simulation's default "
       f"communication step), `rel_tol` {plant['rtol']:g}, `abs_tol` {plant['abs_tol']:g} m with the same "
-      "per-component absolute tolerances on both sides. The SciPy port (`scripts/reference/rotor_scipy.py`, the "
+      "per-component absolute tolerances on both sides. The SciPy port (`touchdown.reference.rotor_scipy`, the "
       "reference implementation of the plant equations) has the same 13 states and right-hand side as "
       "`crates/rotor-dynamics/src/model.rs` (exact coupled 3×3 mass matrix, Hertz + Hunt–Crossley contact with "
       "the calibrated damping factor, Stribeck friction, race DOF, support with the TDB mass, two thermal nodes) "
@@ -502,7 +408,10 @@ def main() -> int:
     w("![plant cost against stiffness and simulated time](benchmarks/plant_scaling.png)")
     w("")
 
-    # Co-simulation.
+
+def cosim_section(r: Run, w):
+    """The co-simulation under three masters, and where their time goes."""
+    co, plant_alone, r_ns = r.co, r.plant_alone, r.r_ns
     w("## Co-simulation")
     w("")
     w(f"RotorTdb → OrbitIdentifier on `{co['scenario']}` (the identifier samples at the communication rate). "
@@ -543,14 +452,13 @@ def main() -> int:
       f"{tot:.2f} s profiled): {n_ffi:.0f} FMI calls cross the FFI per step ("
       + ", ".join(f"{k} {v:.0f}" for k, v in sorted(ffi.items())) + "); the two `doStep` calls, which "
       f"contain all the physics and identification, take {100 * p['doStep_cumtime_s'] / tot:.0f} % of the time; "
-      f"reading the 25 recorded outputs per step (`record`) takes {100 * p['record_cumtime_s'] / tot:.0f} %; "
+      f"reading the 25 recorded outputs per step (`Probe.take`) takes {100 * p['record_cumtime_s'] / tot:.0f} %; "
       "the rest is the Python loop, fmpy's argument marshalling (ctypes arrays built per call) and its status "
       "checks. The Rust master makes 8 FFI calls per step (get x, y; set x, y; two doStep; four gets to record), "
       "each a direct call through a function pointer, so its time per step is the FMUs' own work: the "
       "plant's integration (column *plant alone*), the plant's `outputs()` (twice per `doStep`, see the "
       "Plant section) and the identifier's FMU layer (perf profile below).")
     w("")
-    oid_factor = None
     rp = co.get("rust_profile")
     if rp and rp.get("dso_percent"):
         d = rp["dso_percent"]
@@ -563,7 +471,6 @@ def main() -> int:
         rr = next((r for r in co["rates"] if r["rate_hz"] == 1e4), None)
         if oid and rr:
             per = oid / 100 * rr["rust_us_per_step"] * 1e3
-            oid_factor = per / r_ns
             w(f"`OrbitIdentifier.so` at {oid:.0f} % is about {fmt_ns(per)} per communication step, against "
               f"{fmt_ns(r_ns)} for `Detector::push` alone: the FMU layer around the detector (fmu-export's "
               "state checks and dispatch, the sampling-grid loop `push_until`, `write_outputs`) costs more than "
@@ -575,7 +482,10 @@ def main() -> int:
         w(f"| `{r['function']}` | {r['calls']} | {r['tottime_s'] * 1e3:.0f} ms | {r['cumtime_s'] * 1e3:.0f} ms |")
     w("")
 
-    # Memory.
+
+def memory_section(r: Run, w):
+    """The memory of a long co-simulation."""
+    mem = r.co["memory"]
     rsamp = mem["rust_samples"]
     peak = mem["rust_peak_rss_kib_time_v"]
     w("## Memory")
@@ -604,7 +514,12 @@ def main() -> int:
     w("![RSS over a long co-simulation](benchmarks/memory.png)")
     w("")
 
-    # Misses.
+
+def misses_section(r: Run, w):
+    """The targets missed, each with its profile."""
+    co, plant, plant_alone, oid_factor = r.co, r.plant, r.plant_alone, r.oid_factor()
+    pr, rk = plant["rust"], plant["scipy"]["RK45"]
+    misses = [x for x in r.rows if x[3] < x[4]]
     w("## Targets missed")
     w("")
     if not misses:
@@ -651,6 +566,10 @@ def main() -> int:
           "(estimate from the figures above, not measured). The Rust master itself (`crates/cosim`) is a small "
           "share of its own profile.")
     w("")
+
+
+def closing_section(r: Run, w):
+    """What is not measured, and how to reproduce the page."""
     w("## What is not measured")
     w("")
     w("- The identifier and plant inside other importers (Simulink, Dymola, OpenModelica): only fmpy and the "
@@ -666,19 +585,25 @@ def main() -> int:
     w("scripts/bench --quick  # shorter runs")
     w("```")
     w("")
-    w("Pieces: `scripts/bench_identifier.py`, `scripts/bench_plant.py`, `scripts/bench_cosim.py` (each writes a "
-      "JSON file), `scripts/bench_report.py` (this page); the Rust sides are the bench targets "
-      "`reference_compare` of crates `orbit-id` and `rotor-dynamics`; the references are in "
-      "`scripts/reference/`. The raw figures of this run are in `docs/benchmarks/results.json`.")
-    (docs / "benchmarks.md").write_text("\n".join(L) + "\n")
+    w("Pieces: `touchdown-bench identifier`, `touchdown-bench plant`, `touchdown-bench cosim` (modules "
+      "`touchdown.bench.identifier`, `.plant`, `.cosim`; each writes a JSON file), `touchdown-bench report` "
+      "(this page); the Rust sides are the bench targets `reference_compare` of crates `orbit-id` and "
+      "`rotor-dynamics`; the references are in `python/src/touchdown/reference/`. The raw figures of this run "
+      "are in `docs/benchmarks/results.json`.")
 
+
+def write(r: Run, docs: Path):
+    """docs/benchmarks.md, its figures in docs/benchmarks/ and the raw figures of the run."""
+    figs = docs / "benchmarks"
+    figs.mkdir(parents=True, exist_ok=True)
+    plots.draw(r.ident, r.plant, r.co, r.rows, figs)
+    lines: list[str] = []
+    for section in (header_and_summary, identifier_section, plant_section, cosim_section, memory_section,
+                    misses_section, closing_section):
+        section(r, lines.append)
+    (docs / "benchmarks.md").write_text("\n".join(lines) + "\n")
     # Raw figures (without the bulky series).
-    raw = {"machine": m, "date": today, "quick": quick, "load_start": load0, "load_end": load1,
-           "identifier": ident, "plant": plant, "cosim": {k: v for k, v in co.items() if k != "memory"},
-           "memory": {k: v for k, v in mem.items() if not k.endswith("samples")}}
+    raw = {"machine": r.machine, "date": r.today, "quick": r.quick, "load_start": r.load0, "load_end": r.load1,
+           "identifier": r.ident, "plant": r.plant, "cosim": {k: v for k, v in r.co.items() if k != "memory"},
+           "memory": {k: v for k, v in r.co["memory"].items() if not k.endswith("samples")}}
     (figs / "results.json").write_text(json.dumps(raw, indent=1))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,12 +1,11 @@
-#!/usr/bin/env python3
 """Identifier benchmark: the Rust detector against the two NumPy ports on one long signal.
 
-    bench_identifier.py RUST_BENCH_BINARY OUT.json [--quick]
+    touchdown-bench identifier RUST_BENCH_BINARY OUT.json [--quick]
 
 Makes a long test signal (full rub at −700 Hz, pendulum at 31.5 Hz, bouncing, repeated,
 sensor noise at 20 dB SNR), runs the Rust `reference_compare` bench binary of crate
 orbit-id on it (time per sample, per-push latency, every analysis), runs
-`reference/orbit_id_numpy.py` in its vectorised and streaming forms on the same signal,
+touchdown.reference.orbit_id_numpy in its vectorised and streaming forms on the same signal,
 checks that all three give the same analyses, and sweeps the window length.
 """
 from __future__ import annotations
@@ -14,15 +13,14 @@ from __future__ import annotations
 import json
 import math
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent / "reference"))
-import orbit_id_numpy as ref  # noqa: E402
+from ..reference import orbit_id_numpy as ref
+from ..scenarios import noise_std_for_snr
 
 C = 0.25e-3
 FS = 10e3
@@ -47,7 +45,7 @@ def make_signal(seconds: float, seed: int = 1) -> tuple[np.ndarray, np.ndarray]:
     y = np.concatenate([np.concatenate((whirl[1], pend[1], bounce[1])) for _ in range(reps)])
     n = int(seconds * FS)
     x, y = x[:n], y[:n]
-    sigma = math.sqrt(C * C / 2 / 10 ** (20 / 10))
+    sigma = noise_std_for_snr(20, C)
     return x + sigma * rng.standard_normal(n), y + sigma * rng.standard_normal(n)
 
 
@@ -75,9 +73,7 @@ def compare(rust: list, py: list) -> dict:
             "max_abs_d_fx_hz": dfx, "max_abs_d_fz_hz": dfz}
 
 
-def main() -> int:
-    rust_bin, out_path = sys.argv[1], Path(sys.argv[2])
-    quick = "--quick" in sys.argv
+def run(rust_bin: str, out_path: Path, quick: bool) -> int:
     seconds = 6.0 if quick else 60.0
     windows = [256, 512, 952, 2048, 4096, 8192, 16384] + ([] if quick else [65536])
     py_windows = [256, 952, 4096, 16384]
@@ -143,7 +139,3 @@ def main() -> int:
           f"streaming {result['numpy']['streaming_per_sample_ns']:.0f} ns/sample; agreement "
           f"{result['agreement']['vectorised']['same_class']}/{len(dec_vec)} classes")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -17,18 +17,26 @@ STEP = 1e-4
 ID_OUTPUTS = ["analyses", "orbit_class", "raw_class", "paper_class", "dominant_frequency", "whirl_frequency"]
 
 
-@pytest.mark.parametrize("name", ["pendulum_reference", "full_rub_seized_race", "bouncing_unbalanced"])
-def test_numpy_identifier_makes_the_fmu_decisions(name):
-    """0.6 s of a coupled run at 20 dB SNR: the port, fed the samples the FMU was fed, makes as
-    many analyses, on the same grid (window and hop), with the same debounced, raw and
-    paper-rule classes and the same frequencies. The port measures against the clearance and
-    the sensor zero, so the FMU runs with bore_estimation = false. The mean radius ratio is
-    not compared: the FMU's differs from the port's in permanent contact (by up to 2.5 % in
-    these runs); the classes that depend on it are."""
+@pytest.mark.parametrize("name, settings", [
+    ("pendulum_reference", {}),
+    ("full_rub_seized_race", {}),
+    ("bouncing_unbalanced", {}),
+    # Parameters that replace derived settings:
+    ("pendulum_reference", {"pendulum_frequency": 25.0, "hysteresis": 3}),
+    ("full_rub_seized_race", {"window_len": 1200, "hop": 150}),
+], ids=["pendulum", "full_rub", "bouncing", "pendulum_set_frequency", "full_rub_set_window"])
+def test_numpy_identifier_makes_the_fmu_decisions(name, settings):
+    """0.6 s of a coupled run at 20 dB SNR: the port, with the settings the FMU derives from
+    its parameters and fed the samples the FMU was fed, makes as many analyses, on the same
+    grid (window and hop), with the same debounced, raw and paper-rule classes and the same
+    frequencies. The port measures against the clearance and the sensor zero, so the FMU runs
+    with bore_estimation = false. The mean radius ratio is not compared: the FMU's differs from
+    the port's in permanent contact (by up to 2.5 % in these runs); the classes that depend on
+    it are."""
     values, entry = load_scenario(name)
     c = entry["identifier_clearance"]
     values = dict(values, sensor_noise_std=noise_std_for_snr(20, c), noise_seed=3)
-    ident_values = {"clearance": c, "sample_rate": 1 / STEP, "bore_estimation": False}
+    ident_values = {"clearance": c, "sample_rate": 1 / STEP, "bore_estimation": False, **settings}
     with System(fmu_dir=FMU_DIR) as s:
         s.start(0.6, values, [ident_values])
         tr = s.run(0.6, STEP, record={s.plant: ["x", "y"], s.identifiers[0]: ID_OUTPUTS})
@@ -36,11 +44,13 @@ def test_numpy_identifier_makes_the_fmu_decisions(name):
     settings = oid.Settings.from_parameters({**parameters(FMU_DIR / IDENTIFIER_FMU), **ident_values})
     # The identifier's sample k is the plant's output at communication point k (Jacobi).
     port = oid.run_vectorised(plant["x"][:-1], plant["y"][:-1], settings)
+    # An analysis completes with the sample that fills its window and is decided on the next
+    # push, whose outputs the communication point after it shows: two samples later (so an
+    # analysis completed by the last sample is not seen by the end of the run).
+    port = [d for d in port if d.analysis + 2 < len(tr.time)]
 
     points = np.flatnonzero(np.diff(fmu["analyses"]) > 0) + 1  # where an analysis appeared
-    assert len(port) == fmu["analyses"][-1] == len(points) > 25
-    # An analysis completes with the sample that fills its window and is decided on the next
-    # push, whose outputs the communication point after it shows: two samples later.
+    assert len(port) == fmu["analyses"][-1] == len(points) > 20
     np.testing.assert_array_equal(points, [d.analysis + 2 for d in port])
     for key, attr in [("orbit_class", "cls"), ("raw_class", "raw"), ("paper_class", "paper")]:
         np.testing.assert_array_equal(fmu[key][points], [getattr(d, attr) for d in port], err_msg=key)

@@ -42,15 +42,15 @@ class Probe:
     def __init__(self, unit: Unit, names: Sequence[str], n: int):
         # The coupled outputs first, so that the loop can pass them on from the record.
         names = [c for c in COUPLED if c in names] + [c for c in names if c not in COUPLED]
-        self.names = names
         self.arrays: dict[str, np.ndarray] = {}
         self.reads = []
-        self.index: dict[str, tuple[str, int]] = {}
+        where = {}
         for kind, pairs in unit.refs(names).items():
             if pairs:
-                self.arrays[kind] = np.zeros((n + 1, len(pairs)), dtype=DTYPES[kind])
-                self.reads.append((self.arrays[kind], unit.getter(kind), [vr for _, vr in pairs]))
-                self.index.update({name: (kind, j) for j, (name, _) in enumerate(pairs)})
+                array = self.arrays[kind] = np.zeros((n + 1, len(pairs)), dtype=DTYPES[kind])
+                self.reads.append((array, unit.getter(kind), [vr for _, vr in pairs]))
+                where.update({name: (array, j) for j, (name, _) in enumerate(pairs)})
+        self.where = {name: where[name] for name in names}  # in the order named
         self.holds_coupled = names[:2] == list(COUPLED)
 
     def take(self, k: int):
@@ -59,8 +59,7 @@ class Probe:
 
     def columns(self) -> dict[str, np.ndarray]:
         """The recorded series by name, in the order the outputs were named."""
-        return {name: self.arrays[kind][:, j] for name, (kind, j) in
-                ((name, self.index[name]) for name in self.names)}
+        return {name: array[:, j] for name, (array, j) in self.where.items()}
 
 
 @dataclass

@@ -42,7 +42,6 @@ class FmpyRunner:
     def __init__(self, fmus: dict[str, Path], tag: str, unzipdir: Path | None = None):
         self.log: list[str] = []
         self.system = System(fmu_dir=fmus[PLANT_FMU].parent, tag=tag, log=self.log, unzipdir=unzipdir)
-        self.points = 0
 
     def run_point(self, inputs: dict) -> dict[str, np.ndarray]:
         """One coupled run of a point's inputs; the series `metrics` scores. Raises on an FMU
@@ -51,7 +50,6 @@ class FmpyRunner:
         s = self.system
         if s.used:
             s.reset()
-        self.points += 1
         del self.log[:]
         s.start(stop, inputs["plant"], [inputs["identifier"]])
         ident = s.identifiers[0]

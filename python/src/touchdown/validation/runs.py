@@ -37,8 +37,7 @@ CLASSES = [("on", "orbit_class"), ("raw", "raw_class"), ("paper", "paper_class")
 def analysis_window(identifier_values: dict, fmu_dir: Path) -> float:
     """The identifier's analysis window [s] for the parameters it is given, over the FMU's
     start values."""
-    s = Settings.from_parameters({**parameters(fmu_dir / IDENTIFIER_FMU), **identifier_values})
-    return s.window_len / s.sample_rate
+    return Settings.from_parameters({**parameters(fmu_dir / IDENTIFIER_FMU), **identifier_values}).window_seconds
 
 
 def truth_window(plant_values: dict, fmu_dir: Path) -> float:

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..paths import ROOT
 from ..plots import validation as plots
+from ..scenarios import noise_std_for_snr
 from ..scoring import CLASS_NAMES, established, latency_ratio
 from .conditions import (CLASSIFIERS, COMBINED_GAINS, CONDITIONS, GROUPS, OFFSET, ROBUST_SEED, RUNOUT, STEP,
                          floor_for, snr_key, snr_label)
@@ -65,7 +66,7 @@ def find_limits(results, names, snrs, seeds):
             if floor is None or not runs:
                 continue
             acc = {k: float(np.mean([r["score"][k] for r in runs])) for k, _ in CLASSIFIERS}
-            sigma = 1.0 / math.sqrt(2.0 * 10 ** (s / 10.0))  # noise std per axis, in clearances
+            sigma = noise_std_for_snr(s, 1.0)  # noise std per axis, in clearances
             if max(acc.values()) < floor and gap < sigma:
                 out.append({"scenario": n, "snr": s, "accuracy": acc, "max_gap": gap, "noise_std": sigma,
                             "floor": floor})

@@ -222,8 +222,9 @@ def _progress(total: int, initial: int, enabled: bool):
 
 
 def run_study(study: Study, workers: int | None = None, scheduler: str | None = None,
-              progress: bool = True, max_points: int | None = None, log=print) -> dict:
-    """Runs the points of `study` missing from its table. Returns counts and timings."""
+              progress: bool = True, max_points: int | None = None, log=print, runner=FmpyRunner) -> dict:
+    """Runs the points of `study` missing from its table, each with a `runner` (see FmuPlugin)
+    on a worker. Returns counts and timings."""
     from distributed import Client, LocalCluster, as_completed
 
     all_tasks = tasks(study)
@@ -261,7 +262,7 @@ def run_study(study: Study, workers: int | None = None, scheduler: str | None = 
                 log(f"  note: {others} finished rows were computed with another build of the FMUs "
                     f"(column fmu_build); this build is {key}")
             plugin_name = f"touchdown-fmus-{key}"
-            client.register_plugin(FmuPlugin(fmus, key), name=plugin_name)
+            client.register_plugin(FmuPlugin(fmus, key, runner), name=plugin_name)
             nworkers = len(client.scheduler_info().get("workers", {}))
             summary["workers"] = nworkers
             log(f"  on {nworkers} worker(s) at {client.scheduler.address}"

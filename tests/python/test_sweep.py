@@ -191,6 +191,23 @@ def test_tiny_study_on_the_local_cluster(tiny_table):
     assert float(r["final_speed"]) == pytest.approx(res.columns["speed"][-1], rel=1e-9)
 
 
+def test_native_and_fmpy_masters_give_the_same_rows(tiny_table, tmp_path):
+    """The default master (the Rust one, touchdown-cosim serve) and fmpy's loop give the same
+    rows: every result column equal as written (classes exactly, Reals to the last digit
+    written); the refused points fail under both, each saying what the FMU refused."""
+    out = tmp_path / "fmpy.csv"
+    assert cli.main([str(TINY), "--out", str(out), "--workers", "2", "--no-progress", "--master", "fmpy"]) == 0
+    native = {r["point_id"]: r for r in table.read_table(tiny_table)}
+    fmpy = {r["point_id"]: r for r in table.read_table(out)}
+    assert native.keys() == fmpy.keys() and len(native) == 6
+    apart = {"sim_wall_time", "worker", "finished_at", "error"}
+    for pid, r in native.items():
+        assert {k: v for k, v in r.items() if k not in apart} == \
+            {k: v for k, v in fmpy[pid].items() if k not in apart}, pid
+        if r["status"] == "error":
+            assert "friction_coefficient" in r["error"] and "friction_coefficient" in fmpy[pid]["error"]
+
+
 def test_rerun_computes_nothing(tiny_table, capsys):
     before = tiny_table.read_bytes()
     assert cli.main([str(TINY), "--out", str(tiny_table), "--no-progress"]) == 0

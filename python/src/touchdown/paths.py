@@ -14,3 +14,7 @@ SCENARIOS = ROOT / "scenarios"
 FMU_DIR = Path(os.environ.get("TOUCHDOWN_FMU_DIR", ROOT / "target" / "fmu"))
 PLANT_FMU = "RotorTdb.fmu"
 IDENTIFIER_FMU = "OrbitIdentifier.fmu"
+# The Rust co-simulation master (crates/cosim) that scripts/build-fmus builds beside the FMUs'
+# build, or the file named by TOUCHDOWN_COSIM.
+MASTER_BINARY = "touchdown-cosim"
+MASTER = Path(os.environ.get("TOUCHDOWN_COSIM", ROOT / "target" / "release" / MASTER_BINARY))

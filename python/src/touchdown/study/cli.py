@@ -10,12 +10,16 @@ with the points still missing and never recomputes or rewrites a finished one.
     scripts/sweep.py studies/friction_unbalance.toml --workers 1
     scripts/sweep.py studies/friction_unbalance.toml --scheduler tcp://10.0.0.5:8786
     scripts/sweep.py studies/friction_unbalance.toml --list           # the points, nothing run
+    scripts/sweep.py studies/friction_unbalance.toml --master fmpy    # through fmpy (cross-check)
 
-Each Dask worker thread keeps one RotorTdb and one OrbitIdentifier instance and reuses them
-through fmi2Reset between points. A point that fails (a refused parameter, a failed
+Each point runs through the Rust co-simulation master (`touchdown-cosim serve`, one process
+per Dask worker thread) unless `--master fmpy` asks for fmpy's loop; either keeps one RotorTdb
+and one OrbitIdentifier instance per worker thread and reuses them through fmi2Reset between
+points, and both give the same rows. A point that fails (a refused parameter, a failed
 initialisation or step, a worker that died) is recorded with its error; the rest go on.
-The FMUs are shipped to the workers by the client, so a remote cluster needs only Python with
-scripts/requirements.txt and this package (python/). See docs/studies.md for the study file
+The FMUs (and the native master) are shipped to the workers by the client, so a remote
+cluster needs only Python with scripts/requirements.txt and this package (python/), on
+x86-64 Linux for the native master. See docs/studies.md for the study file
 format and the table.
 """
 from __future__ import annotations
@@ -25,8 +29,12 @@ import sys
 from pathlib import Path
 
 from .engine import run_study
+from .runners import FmpyRunner, NativeRunner
 from .spec import StudyError, load_study, tasks
 from .table import fmt, read_table
+
+
+MASTERS = {"native": NativeRunner, "fmpy": FmpyRunner}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,6 +46,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-points", type=int, help="run at most this many of the missing points")
     p.add_argument("--list", action="store_true", help="print the points (and whether done); run nothing")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--master", choices=sorted(MASTERS), default="native",
+                   help="co-simulation master of each point: native, the Rust master touchdown-cosim "
+                        "(default), or fmpy, fmpy's loop (for cross-checks; the same rows)")
     p.add_argument("--plots", action="store_true",
                    help="draw the maps (scripts/sweep_plots.py, touchdown.plots.maps) beside the table at the end")
     a = p.parse_args(argv)
@@ -60,7 +71,8 @@ def main(argv: list[str] | None = None) -> int:
                              "yes" if t["point_id"] in done else "no"]))
         return 0
     try:
-        s = run_study(study, a.workers, a.scheduler, progress=not a.no_progress, max_points=a.max_points)
+        s = run_study(study, a.workers, a.scheduler, progress=not a.no_progress, max_points=a.max_points,
+                      runner=MASTERS[a.master])
     except KeyboardInterrupt:
         print(f"\nsweep: interrupted; the finished points are in {study.output}: "
               f"run the same command again to resume", file=sys.stderr)

@@ -1,12 +1,14 @@
 """Running a study: its points on Dask, every finished point appended to the table at once.
 
 A point is one coupled run of the study's inputs, made by a *point runner* on a worker
-(`run_point`), then scored into the table's result columns (`metrics`). The runner here is
-`FmpyRunner`: fmpy's FMU2Slave, one RotorTdb and one OrbitIdentifier per worker thread,
-reused through fmi2Reset from point to point (`FmuPlugin` hands them out). A point that fails
-(a refused parameter, a failed initialisation or step, a worker that died) becomes a row with
-its error; the rest go on. The FMUs travel from the client to the workers inside the plugin;
-the workers import this installed package.
+(`run_point`, see touchdown.study.runners), then scored into the table's result columns
+(`runners.metrics`). The default runner is `NativeRunner`, the Rust master (`touchdown-cosim
+serve`); `FmpyRunner` is fmpy's FMU2Slave loop, kept for cross-checks. Either keeps one
+RotorTdb and one OrbitIdentifier per worker thread, reused through fmi2Reset from point to
+point (`FmuPlugin` hands them out). A point that fails (a refused parameter, a failed
+initialisation or step, a worker that died) becomes a row with its error; the rest go on. The
+FMUs (and the native master) travel from the client to the workers inside the plugin; the
+workers import this installed package.
 """
 from __future__ import annotations
 
@@ -18,92 +20,23 @@ import threading
 import time
 from pathlib import Path
 
-import numpy as np
 from distributed.diagnostics.plugin import WorkerPlugin
 
-from .. import scoring
-from ..cosim import System
-from ..paths import FMU_DIR, IDENTIFIER_FMU, PLANT_FMU
+from ..paths import FMU_DIR, IDENTIFIER_FMU, MASTER, MASTER_BINARY, PLANT_FMU
+from .runners import NativeRunner, metrics
 from .spec import Study, tasks
 from .table import Table
 
-PLANT_RECORD = ["orbit_truth", "contact_force", "tdb_temperature", "speed", "inner_race_speed"]
-IDENT_RECORD = ["orbit_class", "ready"]
-
-
-# --------------------------------------------------------------------------------------------
-# Worker side
-
-
-class FmpyRunner:
-    """The fmpy point runner: a RotorTdb and an OrbitIdentifier instance, reused point after
-    point through fmi2Reset; the FMUs' warnings and errors are kept for the table."""
-
-    def __init__(self, fmus: dict[str, Path], tag: str, unzipdir: Path | None = None):
-        self.log: list[str] = []
-        self.system = System(fmu_dir=fmus[PLANT_FMU].parent, tag=tag, log=self.log, unzipdir=unzipdir)
-
-    def run_point(self, inputs: dict) -> dict[str, np.ndarray]:
-        """One coupled run of a point's inputs; the series `metrics` scores. Raises on an FMU
-        failure."""
-        stop, step = inputs["stop_time"], inputs["step"]
-        s = self.system
-        if s.used:
-            s.reset()
-        del self.log[:]
-        s.start(stop, inputs["plant"], [inputs["identifier"]])
-        ident = s.identifiers[0]
-        tr = s.run(stop, step, record={s.plant: PLANT_RECORD, ident: IDENT_RECORD})
-        s.terminate()
-        return {"time": tr.time, **tr[s.plant], **tr[ident]}
-
-    def messages(self) -> list[str]:
-        """The FMUs' last log messages, for the error of a failed point."""
-        return self.log[-3:]
-
-    def recover(self):
-        """After a failed point: back to a state the next point can start from (raises if the
-        instances cannot be reset)."""
-        self.system.reset()
-
-    def free(self):
-        self.system.free()
-
-
-def metrics(cols: dict, warmup: float) -> dict:
-    """The table's result columns from one run's time series."""
-    t = cols["time"]
-    truth, ident, ready = cols["orbit_truth"].astype(int), cols["orbit_class"].astype(int), cols["ready"]
-    m = scoring.after(t, warmup)
-    ts = scoring.shares(truth, m)
-    ids = scoring.shares(ident, m)
-    dominant = int(np.argmax(ts))
-    row = {"truth_class": dominant, "ident_class": int(np.argmax(ids))}
-    row.update({f"truth_share_{k}": float(ts[i]) for i, k in enumerate(scoring.CLASS_KEYS)})
-    row.update({f"ident_share_{k}": float(ids[i]) for i, k in enumerate(scoring.CLASS_KEYS)})
-    row.update(
-        accuracy=scoring.accuracy(ident, truth, m),
-        truth_onset=scoring.first_time(t, truth == dominant),
-        latency=scoring.first_time(t, ready & (ident == dominant)),
-        peak_contact_force=float(np.max(cols["contact_force"])),
-        peak_tdb_temperature=float(np.max(cols["tdb_temperature"])),
-        final_speed=float(cols["speed"][-1]),
-        final_inner_race_speed=float(cols["inner_race_speed"][-1]),
-        final_truth=int(truth[-1]),
-        final_ident=int(ident[-1]),
-    )
-    return row
-
-
 class FmuPlugin(WorkerPlugin):
-    """Dask worker plugin: receives the FMUs' bytes, writes them into the worker's directory and
-    hands each worker thread its own point runner (created on first use, freed at teardown).
-    A runner is made as `runner(fmu_paths, tag, unzipdir)` and offers `run_point(inputs)`,
-    `messages()`, `recover()` and `free()`, as `FmpyRunner` does."""
+    """Dask worker plugin: receives the FMUs' bytes (and the native master's, for a runner that
+    needs it), writes them into the worker's directory and hands each worker thread its own
+    point runner (created on first use, freed at teardown). A runner is made as
+    `runner(file_paths, tag, unzipdir)` and offers `run_point(inputs)`, `messages()`,
+    `recover()` and `free()` (touchdown.study.runners)."""
 
     idempotent = False
 
-    def __init__(self, fmus: dict[str, bytes], key: str, runner=FmpyRunner):
+    def __init__(self, fmus: dict[str, bytes], key: str, runner=NativeRunner):
         self.fmus = fmus
         self.key = key
         self.make_runner = runner
@@ -118,6 +51,8 @@ class FmuPlugin(WorkerPlugin):
             if not p.exists() or p.stat().st_size != len(data):
                 tmp = p.with_suffix(".part")
                 tmp.write_bytes(data)
+                if name == MASTER_BINARY:
+                    tmp.chmod(0o755)
                 tmp.replace(p)
             self.paths[name] = p
         name = getattr(worker, "name", None)
@@ -185,15 +120,22 @@ def run_task(task: dict, plugin_name: str) -> dict:
 # Client side
 
 
-def _fmu_bytes() -> tuple[dict[str, bytes], str]:
-    fmus = {}
+def _worker_files(with_master: bool) -> tuple[dict[str, bytes], str]:
+    """The files a worker needs, by name, and the FMU build's key (a hash of the two FMUs: the
+    table's fmu_build column)."""
+    files = {}
     for name in (PLANT_FMU, IDENTIFIER_FMU):
         p = FMU_DIR / name
         if not p.exists():
             raise SystemExit(f"sweep: {p} not found; build the FMUs first (scripts/build-fmus)")
-        fmus[name] = p.read_bytes()
-    h = hashlib.sha256(b"".join(fmus.values())).hexdigest()[:12]
-    return fmus, h
+        files[name] = p.read_bytes()
+    key = hashlib.sha256(b"".join(files.values())).hexdigest()[:12]
+    if with_master:
+        if not MASTER.exists():
+            raise SystemExit(f"sweep: the native master {MASTER} was not found; build it with "
+                             f"scripts/build-fmus, or run with --master fmpy")
+        files[MASTER_BINARY] = MASTER.read_bytes()
+    return files, key
 
 
 def _progress(total: int, initial: int, enabled: bool):
@@ -222,7 +164,7 @@ def _progress(total: int, initial: int, enabled: bool):
 
 
 def run_study(study: Study, workers: int | None = None, scheduler: str | None = None,
-              progress: bool = True, max_points: int | None = None, log=print, runner=FmpyRunner) -> dict:
+              progress: bool = True, max_points: int | None = None, log=print, runner=NativeRunner) -> dict:
     """Runs the points of `study` missing from its table, each with a `runner` (see FmuPlugin)
     on a worker. Returns counts and timings."""
     from distributed import Client, LocalCluster, as_completed
@@ -256,12 +198,12 @@ def run_study(study: Study, workers: int | None = None, scheduler: str | None = 
                                    dashboard_address=None, silence_logs=40)
             client = Client(cluster)
         try:
-            fmus, key = _fmu_bytes()
+            fmus, key = _worker_files(getattr(runner, "needs_master", False))
             others = sum(1 for r in table.done.values() if r.get("fmu_build") not in (None, key))
             if others:
                 log(f"  note: {others} finished rows were computed with another build of the FMUs "
                     f"(column fmu_build); this build is {key}")
-            plugin_name = f"touchdown-fmus-{key}"
+            plugin_name = f"touchdown-fmus-{key}-{runner.__name__}"
             client.register_plugin(FmuPlugin(fmus, key, runner), name=plugin_name)
             nworkers = len(client.scheduler_info().get("workers", {}))
             summary["workers"] = nworkers

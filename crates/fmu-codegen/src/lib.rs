@@ -896,7 +896,7 @@ pub fn build(log_categories: &[&str]) {
 mod tests {
     use super::*;
 
-    const GOOD: &str = include_str!("../../fmu-export/tests/test_model.xml");
+    const GOOD: &str = include_str!("../../fmu-test-model/modelDescription.xml");
     const CATEGORIES: [&str; 6] = [
         "logEvents",
         "logStatusWarning",

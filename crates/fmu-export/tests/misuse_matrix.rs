@@ -24,9 +24,7 @@ use fmu_export::export::Component;
 use fmu_export::types::*;
 use fmu_export::{Api, State};
 
-mod common;
-#[allow(unused_imports)]
-use common::{GUID, Integrator, MODEL_INFO, Variables, fmi2, vr};
+use fmu_test_model::{GUID, Integrator, fmi2, vr};
 
 const OK: i32 = 0;
 const DISCARD: i32 = 2;

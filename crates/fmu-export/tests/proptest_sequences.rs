@@ -7,9 +7,7 @@
 use fmu_export::harness::{Fmu, FmuState};
 use proptest::prelude::*;
 
-mod common;
-#[allow(unused_imports)]
-use common::{GUID, Integrator, MODEL_INFO, Variables, fmi2, vr};
+use fmu_test_model::{GUID, fmi2, vr};
 
 const OK: i32 = 0;
 const DISCARD: i32 = 2;

@@ -1,17 +1,19 @@
 //! The export layer's own test model, shared by its C-API, misuse-matrix and proptest tests:
 //! y = ∫ gain·u dt, with parameters to fail (`fail_at`), panic (`panic_at`) or ask to
 //! terminate (`limit`), and an event when y changes sign. Its variables are generated from
-//! `tests/test_model.xml` by the same code generator the FMUs use.
-#![allow(dead_code)]
+//! `modelDescription.xml` by the same code generator and build step the FMUs use. It is a
+//! crate of its own, a dev-dependency of `fmu-export`, so that building the export layer does
+//! not build a test model.
 
 use fmu_export::{Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
 use serde::{Deserialize, Serialize};
 
+/// The code generated from `modelDescription.xml`.
 #[allow(dead_code, clippy::all)]
-pub mod generated {
-    include!(concat!(env!("OUT_DIR"), "/test_model.rs"));
+pub mod model_description {
+    include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 }
-pub use generated::{GUID, MODEL_INFO, Variables, vr};
+pub use model_description::{GUID, MODEL_INFO, Variables, vr};
 
 #[derive(Clone, Serialize, Deserialize)]
 pub struct Integrator {

@@ -2,9 +2,12 @@
 //!
 //! A build script calls [`build`]: it parses the XML (serde_xml_rs), checks it against the
 //! FMI 2.0 rules that importers and `fmpy validate` enforce, and writes Rust code with the GUID,
-//! the value references, a variable table and a `Variables` struct (one field per variable,
-//! `Default` = start values). A model that uses a variable the XML does not declare does not
-//! compile; an XML that breaks a rule fails the build with a message naming the variable.
+//! the value references, a variable table (type, causality, variability, unit, `min`/`max`:
+//! what the export layer checks every `fmi2Set*` against), a `Variables` struct (one field per
+//! variable, `Default` = start values) and a `Parameters` struct (one field per parameter, what
+//! a model builds its settings from). A model that uses a variable the XML does not declare
+//! does not compile; an XML that breaks a rule fails the build with a message naming the
+//! variable.
 #![forbid(unsafe_code)]
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -268,9 +271,28 @@ fn parse_f64(what: &str, v: &str) -> Result<f64, String> {
     Ok(x)
 }
 
+/// A `start`, `min` or `max` text as a number of the variable's type: a finite Real, a 32-bit
+/// Integer (`None` for Boolean, whose text must be true/false, and String).
+fn parse_value(kind: Kind, what: &str, v: &str) -> Result<Option<f64>, String> {
+    match kind {
+        Kind::Real => parse_f64(what, v).map(Some),
+        Kind::Integer => v
+            .trim()
+            .parse::<i32>()
+            .map(|i| Some(f64::from(i)))
+            .map_err(|_| format!("{what} = {v:?}, expected a 32-bit integer")),
+        Kind::Boolean => match v.trim() {
+            "true" | "false" | "1" | "0" => Ok(None),
+            _ => Err(format!("{what} = {v:?}, expected true or false")),
+        },
+        Kind::String => Ok(None),
+    }
+}
+
 /// Checks the rules of FMI 2.0 (section 2.2) that importers enforce, plus this project's own:
 /// no aliases (one value reference per variable), snake_case names, declared units, starts
-/// inside `min`/`max`, Co-Simulation only.
+/// inside `min`/`max`, bounds of the variable's type (finite Reals, 32-bit Integers),
+/// Co-Simulation only.
 pub fn check(md: ModelDescription) -> Result<Checked, String> {
     let mut errors: Vec<String> = Vec::new();
     if md.fmi_version != "2.0" {
@@ -462,31 +484,17 @@ pub fn check(md: ModelDescription) -> Result<Checked, String> {
                 ));
             }
         }
-        let min = attrs
-            .min
-            .as_deref()
-            .map(|v| parse_f64(&format!("{at} min"), v));
-        let max = attrs
-            .max
-            .as_deref()
-            .map(|v| parse_f64(&format!("{at} max"), v));
-        let min = match min {
-            Some(Err(e)) => {
+        let mut bound = |what: &str, text: &Option<String>| {
+            parse_value(kind, &format!("{at} {what}"), text.as_deref()?).unwrap_or_else(|e| {
                 errors.push(e);
                 None
-            }
-            Some(Ok(v)) => Some(v),
-            None => None,
+            })
         };
-        let max = match max {
-            Some(Err(e)) => {
-                errors.push(e);
-                None
-            }
-            Some(Ok(v)) => Some(v),
-            None => None,
-        };
-        if (min.is_some() || max.is_some()) && !matches!(kind, Kind::Real | Kind::Integer) {
+        let min = bound("min", &attrs.min);
+        let max = bound("max", &attrs.max);
+        if (attrs.min.is_some() || attrs.max.is_some())
+            && !matches!(kind, Kind::Real | Kind::Integer)
+        {
             errors.push(format!(
                 "{at}: min/max only apply to Real and Integer variables"
             ));
@@ -497,20 +505,7 @@ pub fn check(md: ModelDescription) -> Result<Checked, String> {
             errors.push(format!("{at}: min = {a} is above max = {b}"));
         }
         if let Some(s) = &attrs.start {
-            let start_check = match kind {
-                Kind::Real => parse_f64(&format!("{at} start"), s).map(Some),
-                Kind::Integer => s
-                    .trim()
-                    .parse::<i32>()
-                    .map(|v| Some(f64::from(v)))
-                    .map_err(|_| format!("{at}: start = {s:?}, expected a 32-bit integer")),
-                Kind::Boolean => match s.trim() {
-                    "true" | "false" | "1" | "0" => Ok(None),
-                    _ => Err(format!("{at}: start = {s:?}, expected true or false")),
-                },
-                Kind::String => Ok(None),
-            };
-            match start_check {
+            match parse_value(kind, &format!("{at} start"), s) {
                 Err(e) => errors.push(e),
                 Ok(Some(v)) => {
                     if min.is_some_and(|m| v < m) || max.is_some_and(|m| v > m) {
@@ -627,6 +622,26 @@ fn start_expr(v: &Variable) -> String {
     }
 }
 
+/// One field of a generated struct, documented with the variable's description and unit.
+fn field(o: &mut String, v: &Variable) {
+    let unit = v
+        .unit
+        .as_deref()
+        .map(|u| format!(" [{u}]"))
+        .unwrap_or_default();
+    let doc = if v.description.is_empty() {
+        &v.name
+    } else {
+        &v.description
+    };
+    let _ = writeln!(
+        o,
+        "    /// {doc}{unit} ({} {}).",
+        v.causality, v.variability
+    );
+    let _ = writeln!(o, "    pub {}: {},", v.ident, v.kind.rust_type());
+}
+
 fn variant(s: &str) -> String {
     let mut c = s.chars();
     match c.next() {
@@ -680,23 +695,7 @@ pub fn generate(checked: &Checked, export: &str) -> String {
     let _ = writeln!(o, "#[serde(crate = \"{export}::serde\")]");
     let _ = writeln!(o, "pub struct Variables {{");
     for v in &checked.variables {
-        let unit = v
-            .unit
-            .as_deref()
-            .map(|u| format!(" [{u}]"))
-            .unwrap_or_default();
-        let _ = writeln!(
-            o,
-            "    /// {}{unit} ({} {}).",
-            if v.description.is_empty() {
-                &v.name
-            } else {
-                &v.description
-            },
-            v.causality,
-            v.variability
-        );
-        let _ = writeln!(o, "    pub {}: {},", v.ident, v.kind.rust_type());
+        field(&mut o, v);
     }
     let _ = writeln!(o, "}}");
     let _ = writeln!(o, "impl ::core::default::Default for Variables {{");
@@ -704,6 +703,36 @@ pub fn generate(checked: &Checked, export: &str) -> String {
     let _ = writeln!(o, "        Self {{");
     for v in &checked.variables {
         let _ = writeln!(o, "            {}: {},", v.ident, start_expr(v));
+    }
+    let _ = writeln!(o, "        }}\n    }}\n}}");
+
+    // The parameters on their own: what a model builds its settings from at initialisation.
+    let parameters: Vec<&Variable> = checked
+        .variables
+        .iter()
+        .filter(|v| v.causality == "parameter")
+        .collect();
+    let _ = writeln!(
+        o,
+        "/// The parameters (causality `parameter`), one typed field each, in the order of the XML."
+    );
+    let _ = writeln!(o, "#[derive(Debug, Clone, PartialEq)]");
+    let _ = writeln!(o, "pub struct Parameters {{");
+    for v in &parameters {
+        field(&mut o, v);
+    }
+    let _ = writeln!(o, "}}");
+    let _ = writeln!(o, "impl Variables {{");
+    let _ = writeln!(o, "    /// The current values of the parameters.");
+    let _ = writeln!(o, "    pub fn parameters(&self) -> Parameters {{");
+    let _ = writeln!(o, "        Parameters {{");
+    for v in &parameters {
+        let value = if v.kind == Kind::String {
+            format!("self.{}.clone()", v.ident)
+        } else {
+            format!("self.{}", v.ident)
+        };
+        let _ = writeln!(o, "            {}: {value},", v.ident);
     }
     let _ = writeln!(o, "        }}\n    }}\n}}");
 
@@ -926,6 +955,20 @@ mod tests {
         assert!(code.contains("gain: 1.0,"));
         assert!(code.contains("label: ::std::string::String::from(\"test\"),"));
         assert!(code.contains("min: Some(0.0), max: Some(100.0)"));
+        // The parameters, and only they, make the `Parameters` struct, in the order of the XML.
+        let at = code.find("pub struct Parameters {").unwrap();
+        let parameters = &code[at + "pub struct Parameters {".len()..];
+        let parameters = &parameters[..parameters.find('}').unwrap()];
+        let fields: Vec<&str> = parameters
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix("pub "))
+            .filter_map(|l| l.split(':').next())
+            .collect();
+        assert_eq!(
+            fields,
+            ["gain", "limit", "fail_at", "panic_at", "label", "mode"]
+        );
+        assert!(code.contains("label: self.label.clone(),"));
     }
 
     /// Each edit breaks one rule; the message must name it.
@@ -992,6 +1035,26 @@ mod tests {
                 r#"<Real start="1" min="0""#,
                 r#"<Real start="-1" min="0""#,
                 "outside [min, max]",
+            ),
+            (
+                r#"<Integer start="0" min="0" max="2"/>"#,
+                r#"<Integer start="0" min="0" max="2.5"/>"#,
+                "max = \"2.5\", expected a 32-bit integer",
+            ),
+            (
+                r#"<Integer start="0" min="0" max="2"/>"#,
+                r#"<Integer start="0" min="0" max="3000000000"/>"#,
+                "expected a 32-bit integer",
+            ),
+            (
+                r#"<Real start="1" min="0" max="100""#,
+                r#"<Real start="1" min="0" max="inf""#,
+                "expected a finite number",
+            ),
+            (
+                r#"<Boolean/></ScalarVariable>"#,
+                r#"<Boolean min="0"/></ScalarVariable>"#,
+                "min/max only apply to Real and Integer",
             ),
             (r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#, "fmiVersion"),
             (

@@ -1,15 +1,15 @@
 //! OrbitIdentifier: bad values for every input and parameter, absurd parameters, bad
 //! communication steps and steps past the stop time, through the exported C API. Each is
-//! refused at the right moment — at fmi2Set* when the XML's range or finiteness rules it out,
-//! at fmi2ExitInitializationMode when only the model can tell — with fmi2Error and a message
-//! naming the variable and the value, or handled as documented (non-finite or absurd input
-//! samples are counted in `rejected_samples`). Nothing panics, nothing hangs.
+//! refused at the right moment — at fmi2Set* when it is outside the XML's range (or not
+//! finite), with fmi2Error and the one message of the export layer; at
+//! fmi2ExitInitializationMode when only a relation between parameters rules it out — or
+//! handled as documented (non-finite or absurd input samples are counted in
+//! `rejected_samples`). Nothing panics, nothing hangs.
 
 use std::time::{Duration, Instant};
 
 use fmu_export::harness::Fmu;
-use fmu_export::harness::checks::{self, set, shown};
-use fmu_export::{Causality, VarType, VariableInfo};
+use fmu_export::harness::checks::{self, shown};
 use orbit_identifier::fmi2::API;
 use orbit_identifier::model_description::{GUID, MODEL_INFO, vr};
 
@@ -20,64 +20,51 @@ fn instance() -> Fmu {
     Fmu::instantiate(API, "bad", GUID).expect("instantiates")
 }
 
+/// Every input and parameter of modelDescription.xml: its limits accepted, the next values
+/// outside refused with fmi2Error and the one message format.
 #[test]
-fn non_finite_reals_are_refused_at_set_in_every_settable_state() {
-    let checked = checks::non_finite_reals_are_refused(API, GUID, &MODEL_INFO, 1e-3);
-    let reals = settable().filter(|v| v.var_type == VarType::Real).count();
-    assert_eq!(checked, 3 * reals);
+fn every_range_of_the_xml_is_enforced_at_set() {
+    let walk = checks::every_range_is_enforced(API, GUID, &MODEL_INFO);
+    let numbers = checks::settable(&MODEL_INFO)
+        .filter(|v| v.limits().is_some())
+        .count();
+    assert_eq!(walk.variables, numbers);
+    assert!(walk.refused >= 3 * numbers, "{walk:?}");
 }
 
+/// Every parameter at each limit of its range initialises and steps, but for the limits that
+/// a relation between the detector's settings rules out with the others at their defaults:
+/// exactly these, each refused naming the setting of the relation.
 #[test]
-fn values_outside_the_xml_range_are_refused_at_set_with_name_and_value() {
-    let checked = checks::out_of_range_values_are_refused(API, GUID, &MODEL_INFO);
-    assert!(checked > 40, "{checked}");
-}
-
-fn settable() -> impl Iterator<Item = &'static VariableInfo> {
-    checks::settable(&MODEL_INFO)
-}
-
-/// Every parameter at each end of its XML range: accepted, or refused at
-/// fmi2ExitInitializationMode with a message naming a parameter; when accepted, a second of
-/// steps runs in bounded time.
-#[test]
-fn every_parameter_at_its_range_limits_initialises_or_is_refused_by_name() {
-    for v in settable().filter(|v| v.causality == Causality::Parameter) {
-        for x in [v.min, v.max].into_iter().flatten() {
-            let f = instance();
-            assert_eq!(f.setup_experiment(None, 0.0, Some(1.0)), OK);
-            assert_eq!(f.enter_initialization_mode(), OK);
-            assert_eq!(set(&f, v, x), OK, "{} = {x} is inside the range", v.name);
-            match f.exit_initialization_mode() {
-                OK => {
-                    let start = Instant::now();
-                    for k in 0..10 {
-                        assert_eq!(
-                            f.do_step(k as f64 * 0.1, 0.1),
-                            OK,
-                            "{} = {x}: {:?}",
-                            v.name,
-                            f.last_message()
-                        );
-                    }
-                    assert!(
-                        start.elapsed() < Duration::from_secs(20),
-                        "{} = {x}: 1 s took {:?}",
-                        v.name,
-                        start.elapsed()
-                    );
-                }
-                ERROR => {
-                    // The message names a parameter (the one set, or a setting derived from
-                    // it) and its value.
-                    let m = f.last_message().unwrap();
-                    let named = settable().any(|p| m.contains(&format!("`{}`", p.name)));
-                    assert!(named && m.contains(" = "), "{} = {x}: {m}", v.name);
-                }
-                s => panic!("{} = {x}: status {s}", v.name),
-            }
-        }
-    }
+fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
+    let refused = checks::parameter_limits_initialise(API, GUID, &MODEL_INFO, 0.1, 10);
+    let got: Vec<(&str, f64, &str)> = refused
+        .iter()
+        .map(|(name, x, m)| {
+            let setting = m.split('`').nth(1).unwrap_or_default();
+            (*name, *x, setting)
+        })
+        .collect();
+    let expected: &[(&str, f64, &str)] = &[
+        // split_frequency (derived: twice the pendulum frequency) below Nyquist.
+        ("sample_rate", 10.0, "split_frequency"),
+        ("pendulum_frequency", 1e4, "split_frequency"),
+        ("no_touchdown_ratio", 0.0, "no_touchdown_ratio"),
+        // contact_ratio above no_touchdown_ratio.
+        ("no_touchdown_ratio", 1.0, "contact_ratio"),
+        ("contact_ratio", 0.0, "contact_ratio"),
+        ("contact_ratio", 2.0, "contact_ratio"),
+        ("split_frequency", 1e6, "split_frequency"),
+        ("amplitude_split", 0.0, "amplitude_split"),
+        ("amplitude_split", 2.0, "amplitude_split"),
+        ("centroid_split", 0.0, "centroid_split"),
+        ("centroid_split", 2.0, "centroid_split"),
+        ("shortfall_ratio", 0.0, "shortfall_ratio"),
+        ("shortfall_ratio", 1.0, "shortfall_ratio"),
+        // hop at most the (derived) window.
+        ("hop", 1048576.0, "hop"),
+    ];
+    assert_eq!(got, expected, "{refused:#?}");
 }
 
 #[test]

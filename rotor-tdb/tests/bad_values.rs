@@ -1,15 +1,15 @@
 //! RotorTdb: bad values for every input and parameter, absurd parameters, bad communication
 //! steps, steps past the stop time and integrations that cannot proceed, through the exported
-//! C API. Each is refused at the right moment — at fmi2Set* when the XML's range or
-//! finiteness rules it out, at fmi2ExitInitializationMode when only the plant can tell — with
-//! fmi2Error and a message naming the variable and the value; a plant that cannot integrate
-//! returns fmi2Discard with fmi2Terminated true (or fmi2Error), quickly, never hanging.
+//! C API. Each is refused at the right moment — at fmi2Set* when it is outside the XML's range
+//! (or not finite), with fmi2Error and the one message of the export layer; at
+//! fmi2ExitInitializationMode when only a relation between parameters rules it out — and a
+//! plant that cannot integrate returns fmi2Discard with fmi2Terminated true, quickly, never
+//! hanging.
 
 use std::time::{Duration, Instant};
 
 use fmu_export::harness::Fmu;
-use fmu_export::harness::checks::{self, assert_names, set, shown};
-use fmu_export::{Causality, VarType, VariableInfo};
+use fmu_export::harness::checks::{self, shown};
 use rotor_tdb::fmi2::API;
 use rotor_tdb::model_description::{GUID, MODEL_INFO, vr};
 
@@ -19,10 +19,6 @@ const ERROR: i32 = 3;
 
 fn instance() -> Fmu {
     Fmu::instantiate(API, "bad", GUID).expect("instantiates")
-}
-
-fn settable() -> impl Iterator<Item = &'static VariableInfo> {
-    checks::settable(&MODEL_INFO)
 }
 
 fn message(f: &Fmu) -> String {
@@ -44,120 +40,69 @@ fn plant(stop: Option<f64>, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> Fmu {
     f
 }
 
+/// Every input and parameter of modelDescription.xml: its limits accepted, the next values
+/// outside refused with fmi2Error and the one message format.
 #[test]
-fn non_finite_reals_are_refused_at_set_in_every_settable_state() {
-    let checked = checks::non_finite_reals_are_refused(API, GUID, &MODEL_INFO, 1e-4);
-    let reals = settable().filter(|v| v.var_type == VarType::Real).count();
-    assert_eq!(checked, 3 * reals);
+fn every_range_of_the_xml_is_enforced_at_set() {
+    let walk = checks::every_range_is_enforced(API, GUID, &MODEL_INFO);
+    let numbers = checks::settable(&MODEL_INFO)
+        .filter(|v| v.limits().is_some())
+        .count();
+    assert_eq!(walk.variables, numbers);
+    assert!(walk.refused >= 3 * numbers, "{walk:?}");
 }
 
+/// Every parameter at each limit of its range initialises and steps, but for the limits that
+/// a relation between the plant's parameters rules out with the others at their defaults:
+/// exactly these, each refused naming the parameter of the relation.
 #[test]
-fn values_outside_the_xml_range_are_refused_at_set_with_name_and_value() {
-    let checked = checks::out_of_range_values_are_refused(API, GUID, &MODEL_INFO);
-    assert!(checked > 100, "{checked}");
+fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
+    let refused = checks::parameter_limits_initialise(API, GUID, &MODEL_INFO, 1e-3, 5);
+    let got: Vec<(&str, f64, &str)> = refused
+        .iter()
+        .map(|(name, x, m)| {
+            let parameter = m.split('`').nth(1).unwrap_or_default();
+            (*name, *x, parameter)
+        })
+        .collect();
+    let expected: &[(&str, f64, &str)] = &[
+        ("rotor_mass", 0.01, "rotor_mass"),
+        ("rotor_polar_inertia", 0.0, "rotor_polar_inertia"),
+        ("initial_x", f64::MIN, "initial_x"),
+        ("initial_x", f64::MAX, "initial_x"),
+        ("initial_y", f64::MIN, "initial_y"),
+        ("initial_y", f64::MAX, "initial_y"),
+        ("race_heat_capacity", 0.0, "race_heat_capacity"),
+        ("rotor_heat_capacity", 0.0, "rotor_heat_capacity"),
+        ("truth_duty_threshold", 0.0, "truth_duty_threshold"),
+        ("truth_whirl_turns", 0.0, "truth_whirl_turns"),
+    ];
+    assert_eq!(got, expected, "{refused:#?}");
 }
 
-/// Huge, negative and zero values the XML does not rule out (no range, or inside it): either
-/// the plant accepts them (and then steps) or fmi2ExitInitializationMode refuses them naming
-/// the parameter and the value.
+/// Values each inside its range that together break a relation the plant needs: refused at
+/// fmi2ExitInitializationMode naming the parameter and the relation; Reset leads out.
 #[test]
-fn values_the_xml_allows_are_accepted_or_refused_by_name_at_initialisation() {
-    let mut refused = 0;
-    for v in settable().filter(|v| v.causality == Causality::Parameter) {
-        let mut tries: Vec<f64> = vec![0.0];
-        tries.extend(v.min);
-        tries.extend(v.max);
-        if v.min.is_none() {
-            tries.extend([-1.0, -1e308]);
-        }
-        if v.max.is_none() {
-            tries.extend([1e308]);
-        }
-        for x in tries {
-            if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
-                continue;
-            }
-            if v.var_type == VarType::Integer && x.abs() > 2e9 {
-                continue;
-            }
-            let f = instance();
-            assert_eq!(f.setup_experiment(None, 0.0, Some(1.0)), OK);
-            assert_eq!(f.enter_initialization_mode(), OK);
-            assert_eq!(set(&f, v, x), OK, "{} = {x}: {}", v.name, message(&f));
-            match f.exit_initialization_mode() {
-                OK => {
-                    // A few short steps must end (any outcome but Fatal), and quickly.
-                    let start = Instant::now();
-                    let mut t = 0.0;
-                    for _ in 0..5 {
-                        match f.do_step(t, 1e-3) {
-                            OK => t += 1e-3,
-                            DISCARD => {
-                                assert_eq!(f.terminated(), Ok(true));
-                                break;
-                            }
-                            ERROR => break,
-                            s => panic!("{} = {x}: step status {s}: {}", v.name, message(&f)),
-                        }
-                    }
-                    assert!(
-                        start.elapsed() < Duration::from_secs(20),
-                        "{} = {x}: {:?}",
-                        v.name,
-                        start.elapsed()
-                    );
-                }
-                ERROR => {
-                    let m = message(&f);
-                    let named = settable().any(|p| m.contains(&format!("`{}`", p.name)));
-                    assert!(named, "{} = {x}: {m}", v.name);
-                    refused += 1;
-                }
-                s => panic!("{} = {x}: status {s}", v.name),
-            }
-        }
-    }
-    assert!(refused > 0);
-}
-
-#[test]
-fn absurd_parameters_are_refused_with_name_and_value() {
-    // Ruled out by the XML range at fmi2SetReal.
-    for (r, name, x) in [
-        (vr::ROTOR_MASS, "rotor_mass", -10.0),
-        (vr::ROTOR_MASS, "rotor_mass", 0.0),
-        (vr::CLEARANCE, "clearance", 0.0),
-        (vr::CLEARANCE, "clearance", -2.5e-4),
-        (vr::ROTOR_POLAR_INERTIA, "rotor_polar_inertia", -0.02),
-        (vr::RACE_INERTIA, "race_inertia", -1.0),
-        (vr::TDB_MASS, "tdb_mass", 0.0),
-        (vr::CONTACT_STIFFNESS, "contact_stiffness", -1.0),
-        (vr::MAX_STEP, "max_step", 0.0),
-        (vr::AMBIENT_TEMPERATURE, "ambient_temperature", -273.15),
-    ] {
-        let f = instance();
-        assert_eq!(f.set_real(&[r], &[x]), ERROR, "{name} = {x}");
-        assert_names(&f, name, &shown(x));
-    }
-    // Allowed by the XML, refused by the plant at fmi2ExitInitializationMode.
+fn parameters_that_break_a_relation_are_refused_at_initialisation() {
     let c = 2.5e-4;
     let cases: &[(&[(u32, f64)], &str, &str)] = &[
         (
-            &[(vr::ROTOR_POLAR_INERTIA, 0.0)],
-            "rotor_polar_inertia",
-            "= 0",
-        ),
-        // (The plant prints 1e308 in full: the name and "invalid" are checked.)
-        (&[(vr::INITIAL_X, 1e308)], "initial_x", "invalid"),
-        (&[(vr::INITIAL_Y, -1.0)], "initial_y", "-1"),
-        (
             &[(vr::INITIAL_X, 0.9 * c), (vr::INITIAL_Y, -0.9 * c)],
             "initial_x",
-            "clearance",
+            "inside the clearance",
         ),
-        (&[(vr::MIN_STEP, 1e-6), (vr::MAX_STEP, 1e-7)], "step", "1e-"),
+        (
+            &[(vr::INITIAL_Y, -1.2 * c), (vr::CLEARANCE_WEAR, 0.1 * c)],
+            "initial_x",
+            "clearance + clearance_wear",
+        ),
+        (
+            &[(vr::MIN_STEP, 1e-6), (vr::MAX_STEP, 1e-7)],
+            "min_step",
+            "below max_step",
+        ),
     ];
-    for (reals, name, value) in cases {
+    for (reals, name, relation) in cases {
         let f = instance();
         assert_eq!(f.setup_experiment(None, 0.0, None), OK);
         assert_eq!(f.enter_initialization_mode(), OK);
@@ -166,7 +111,10 @@ fn absurd_parameters_are_refused_with_name_and_value() {
         }
         assert_eq!(f.exit_initialization_mode(), ERROR, "{reals:?} accepted");
         let m = message(&f);
-        assert!(m.contains(name) && m.contains(value), "{name} {value}: {m}");
+        assert!(
+            m.contains(&format!("`{name}`")) && m.contains(relation),
+            "{name} {relation}: {m}"
+        );
         assert_eq!(f.reset(), OK, "Reset leads out of Error");
         assert_eq!(f.initialize(0.0, None, &[]), OK);
     }

@@ -619,9 +619,11 @@ pub fn free_null(api: &Api) {
 /// Checks every FMU's variable table calls for, written once for all of them.
 pub mod checks {
     use super::Fmu;
+    use crate::vars::Number;
     use crate::{Api, Causality, ModelInfo, VarType, VariableInfo};
 
     const OK: i32 = 0;
+    const DISCARD: i32 = 2;
     const ERROR: i32 = 3;
 
     /// The inputs and parameters: the variables `fmi2Set*` may write.
@@ -636,7 +638,7 @@ pub mod checks {
         format!("{x:e}")
     }
 
-    /// Sets `x` into `v` as its type (Integer truncated, Boolean `x != 0`).
+    /// Sets `x` into `v` as its type (Integer truncated, Boolean `x != 0`); the status.
     pub fn set(f: &Fmu, v: &VariableInfo, x: f64) -> i32 {
         match v.var_type {
             VarType::Real => f.set_real(&[v.value_reference], &[x]),
@@ -646,94 +648,205 @@ pub mod checks {
         }
     }
 
-    /// The last message names the variable (in backquotes) and contains `value`.
-    pub fn assert_names(f: &Fmu, name: &str, value: &str) {
-        let m = f.last_message().unwrap_or_default();
-        assert!(
-            m.contains(&format!("`{name}`")) && m.contains(value),
-            "message should name `{name}` and {value}: {m}"
-        );
+    /// The message the export layer logs when `fmi2SetReal`/`fmi2SetInteger` refuses `value`
+    /// for `v`, written out from the variable table: the one format of every refused value,
+    /// whatever the FMU.
+    pub fn refusal(v: &VariableInfo, value: f64) -> String {
+        let integer = v.var_type == VarType::Integer;
+        let call = if integer {
+            "fmi2SetInteger"
+        } else {
+            "fmi2SetReal"
+        };
+        let shown = |x: f64| {
+            if integer {
+                format!("{}", x as i64)
+            } else {
+                Number(x).to_string()
+            }
+        };
+        let unit = v
+            .unit
+            .filter(|u| *u != "1")
+            .map(|u| format!(" {u}"))
+            .unwrap_or_default();
+        let (low, high) = match (integer, v.min, v.max) {
+            (true, min, max) => (
+                format!("[{}", shown(min.unwrap_or(f64::from(i32::MIN)))),
+                format!("{}]", shown(max.unwrap_or(f64::from(i32::MAX)))),
+            ),
+            (false, min, max) => (
+                min.map_or("(-inf".to_owned(), |m| format!("[{}", shown(m))),
+                max.map_or("inf)".to_owned(), |m| format!("{}]", shown(m))),
+            ),
+        };
+        let what = if integer {
+            "an integer"
+        } else {
+            "a finite value"
+        };
+        format!(
+            "{call}: `{}` (valueReference {}) = {}{unit} refused: expected {what} in {low}, {high}{unit}",
+            v.name,
+            v.value_reference,
+            shown(value)
+        )
     }
 
-    /// NaN and ±Inf for every settable Real are refused at `fmi2SetReal` in Instantiated,
-    /// InitializationMode and (inputs) StepComplete, naming the variable and the value; the
-    /// instance still initialises and takes a step of `step` seconds. Returns the number of
-    /// (variable, value) pairs checked.
-    pub fn non_finite_reals_are_refused(
+    /// The values just outside `v`'s limits: for a Real the next representable ones
+    /// (`f64::next_down` of the lower, `next_up` of the upper; ±Inf beyond ±`f64::MAX`), ±Inf
+    /// and NaN; for an Integer the one below and the one above, where they exist.
+    pub fn just_outside(v: &VariableInfo) -> Vec<f64> {
+        let Some((low, high)) = v.limits() else {
+            return Vec::new();
+        };
+        match v.var_type {
+            VarType::Real => {
+                let mut x = vec![low.next_down(), high.next_up()];
+                for y in [f64::NEG_INFINITY, f64::INFINITY, f64::NAN] {
+                    if !x.iter().any(|x| x.to_bits() == y.to_bits()) {
+                        x.push(y);
+                    }
+                }
+                x
+            }
+            _ => [low - 1.0, high + 1.0]
+                .into_iter()
+                .filter(|x| (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(x))
+                .collect(),
+        }
+    }
+
+    fn get_number(f: &Fmu, v: &VariableInfo) -> f64 {
+        match v.var_type {
+            VarType::Real => f.get_real(&[v.value_reference]).expect("readable")[0],
+            _ => f64::from(f.get_integer(&[v.value_reference]).expect("readable")[0]),
+        }
+    }
+
+    /// Counts of [`every_range_is_enforced`].
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub struct RangeWalk {
+        /// Settable Real and Integer variables walked.
+        pub variables: usize,
+        /// Limit values set and accepted (two per variable and state).
+        pub accepted: usize,
+        /// Values just outside set and refused.
+        pub refused: usize,
+    }
+
+    /// Walks every settable Real and Integer of the table, in Instantiated and
+    /// InitializationMode and, for inputs, in StepComplete: both limits of its range
+    /// ([`VariableInfo::limits`]: the XML's `min`/`max`, else the type's) are accepted by
+    /// `fmi2Set*` (and read back bit for bit where `fmi2Get*` is allowed); each value
+    /// [`just_outside`] is refused with `fmi2Error` and exactly the message [`refusal`] writes,
+    /// and leaves the value as it was. The variable is put back to its start value before
+    /// initialisation, which must succeed.
+    pub fn every_range_is_enforced(api: Api, guid: &str, info: &'static ModelInfo) -> RangeWalk {
+        let mut walk = RangeWalk {
+            variables: 0,
+            accepted: 0,
+            refused: 0,
+        };
+        for v in settable(info) {
+            let Some((low, high)) = v.limits() else {
+                continue;
+            };
+            walk.variables += 1;
+            // fmi2Get* is not allowed in Instantiated: values are read back in the other states.
+            let mut check = |f: &Fmu, state: &str, read_back: bool| {
+                for x in [low, high] {
+                    let status = set(f, v, x);
+                    assert_eq!(
+                        status,
+                        OK,
+                        "{} = {x} in {state}: {:?}",
+                        v.name,
+                        f.last_message()
+                    );
+                    if read_back {
+                        assert_eq!(get_number(f, v).to_bits(), x.to_bits(), "{}", v.name);
+                    }
+                    walk.accepted += 1;
+                }
+                for x in just_outside(v) {
+                    assert_eq!(set(f, v, x), ERROR, "{} = {x} in {state}", v.name);
+                    assert_eq!(f.last_message().unwrap_or_default(), refusal(v, x));
+                    if read_back {
+                        assert_eq!(
+                            get_number(f, v),
+                            high,
+                            "{}: a refused value is taken",
+                            v.name
+                        );
+                    }
+                    walk.refused += 1;
+                }
+            };
+            let f = Fmu::instantiate(api, "limits", guid).expect("instantiates");
+            check(&f, "Instantiated", false);
+            let f = Fmu::instantiate(api, "limits", guid).expect("instantiates");
+            assert_eq!(f.setup_experiment(None, 0.0, None), OK);
+            assert_eq!(f.enter_initialization_mode(), OK);
+            let start = get_number(&f, v);
+            check(&f, "InitializationMode", true);
+            assert_eq!(set(&f, v, start), OK);
+            assert_eq!(f.exit_initialization_mode(), OK, "{:?}", f.last_message());
+            if v.causality == Causality::Input {
+                check(&f, "StepComplete", true);
+            }
+        }
+        walk
+    }
+
+    /// Each parameter alone at each limit of its range, the others at their start values:
+    /// `fmi2ExitInitializationMode` either accepts it, and then `steps` communication steps
+    /// of `step` seconds end within 20 s (each fmi2OK, or fmi2Discard with fmi2Terminated,
+    /// after which the plant has stopped), or refuses it with fmi2Error. Returns the refused
+    /// ones as (name, value, message), for the caller to compare with the relations between
+    /// parameters its model checks: nothing else may refuse a value inside the ranges.
+    pub fn parameter_limits_initialise(
         api: Api,
         guid: &str,
         info: &'static ModelInfo,
         step: f64,
-    ) -> usize {
-        let mut checked = 0;
-        for v in settable(info).filter(|v| v.var_type == VarType::Real) {
-            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                let f = Fmu::instantiate(api, "bad", guid).expect("instantiates");
-                assert_eq!(set(&f, v, x), ERROR, "{} = {x}", v.name);
-                assert_names(&f, v.name, &shown(x));
+        steps: usize,
+    ) -> Vec<(&'static str, f64, String)> {
+        let mut refused = Vec::new();
+        for v in settable(info).filter(|v| v.causality == Causality::Parameter) {
+            let Some((low, high)) = v.limits() else {
+                continue;
+            };
+            for x in [low, high] {
+                let f = Fmu::instantiate(api, "limits", guid).expect("instantiates");
                 assert_eq!(f.setup_experiment(None, 0.0, None), OK);
                 assert_eq!(f.enter_initialization_mode(), OK);
-                assert_eq!(
-                    set(&f, v, x),
-                    ERROR,
-                    "{} = {x} in InitializationMode",
-                    v.name
-                );
-                assert_eq!(f.exit_initialization_mode(), OK, "{:?}", f.last_message());
-                if v.causality == Causality::Input {
-                    assert_eq!(set(&f, v, x), ERROR, "{} = {x} in StepComplete", v.name);
-                    assert_names(&f, v.name, &shown(x));
-                }
-                assert_eq!(f.do_step(0.0, step), OK, "nothing was taken");
-                checked += 1;
-            }
-        }
-        checked
-    }
-
-    /// Values beyond the XML's `min`/`max` (just beyond, and ±1e308) of every settable Real and
-    /// Integer are refused at `fmi2Set*`, naming the variable and the value and saying what was
-    /// expected. Returns the number of values checked.
-    pub fn out_of_range_values_are_refused(
-        api: Api,
-        guid: &str,
-        info: &'static ModelInfo,
-    ) -> usize {
-        let mut checked = 0;
-        for v in settable(info) {
-            let mut bad = Vec::new();
-            if let Some(min) = v.min {
-                bad.push(if min > 0.0 { min / 2.0 } else { min - 1.0 });
-                bad.push(-1e308);
-            }
-            if let Some(max) = v.max {
-                bad.push(if max > 0.0 { max * 2.0 } else { max + 1.0 });
-                bad.push(1e308);
-            }
-            for x in bad {
-                let f = Fmu::instantiate(api, "bad", guid).expect("instantiates");
-                let (status, text) = match v.var_type {
-                    VarType::Integer => {
-                        let i = x.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32;
-                        if v.min.is_none_or(|m| f64::from(i) >= m)
-                            && v.max.is_none_or(|m| f64::from(i) <= m)
-                        {
-                            continue; // saturated into the range
+                assert_eq!(set(&f, v, x), OK, "{} = {x}", v.name);
+                match f.exit_initialization_mode() {
+                    OK => {
+                        let begin = std::time::Instant::now();
+                        for k in 0..steps {
+                            match f.do_step(k as f64 * step, step) {
+                                OK => {}
+                                DISCARD => {
+                                    assert_eq!(f.terminated(), Ok(true), "{} = {x}", v.name);
+                                    break;
+                                }
+                                s => panic!(
+                                    "{} = {x}: step status {s}: {:?}",
+                                    v.name,
+                                    f.last_message()
+                                ),
+                            }
                         }
-                        (f.set_integer(&[v.value_reference], &[i]), i.to_string())
+                        let took = begin.elapsed();
+                        assert!(took.as_secs() < 20, "{} = {x}: {took:?}", v.name);
                     }
-                    _ => (set(&f, v, x), shown(x)),
-                };
-                assert_eq!(status, ERROR, "{} = {text}", v.name);
-                assert_names(&f, v.name, &text);
-                assert!(
-                    f.last_message().unwrap_or_default().contains("expected at"),
-                    "{:?}",
-                    f.last_message()
-                );
-                checked += 1;
+                    ERROR => refused.push((v.name, x, f.last_message().unwrap_or_default())),
+                    s => panic!("{} = {x}: status {s}", v.name),
+                }
             }
         }
-        checked
+        refused
     }
 }

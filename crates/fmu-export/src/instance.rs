@@ -6,8 +6,6 @@
 //! `fmi2SetFMUstate` and `fmi2FreeInstance` lead out. A panic (caught by the C layer) moves it
 //! to `Fatal`.
 
-use std::fmt::Write as _;
-
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Category, Environment, EventLog, FmuModel, LOG_CATEGORIES, StepOutcome};
@@ -500,7 +498,7 @@ impl<M: FmuModel> Instance<M> {
             VarType::Real,
             vrs,
             values,
-            |v, x| range_message(v, x, &format!("{x:e}")),
+            |v, x| v.check_value(x),
             |s, r, x| s.set_real(r, x),
         )
     }
@@ -510,7 +508,7 @@ impl<M: FmuModel> Instance<M> {
             VarType::Integer,
             vrs,
             values,
-            |v, x| range_message(v, f64::from(x), &x.to_string()),
+            |v, x| v.check_value(f64::from(x)),
             |s, r, x| s.set_integer(r, x),
         )
     }
@@ -810,6 +808,9 @@ impl<M: FmuModel> Instance<M> {
                 ),
             ));
         }
+        M::info()
+            .check_settable_values(&snapshot.vars)
+            .map_err(|msg| self.error(C, &format!("inconsistent FMU state: {msg}")))?;
         if let Some(model) = &snapshot.model {
             model
                 .check_restored(&snapshot.vars)
@@ -817,22 +818,4 @@ impl<M: FmuModel> Instance<M> {
         }
         Ok(self.store(Box::new(snapshot)))
     }
-}
-
-fn range_message(v: &VariableInfo, x: f64, shown: &str) -> Result<(), String> {
-    v.check_range(x).map_err(|e| {
-        // Dimensionless variables (unit "1") are shown without a unit.
-        let unit = v.unit.filter(|u| *u != "1");
-        let mut m = format!("`{}` = {shown}", v.name);
-        if let Some(u) = unit {
-            let _ = write!(m, " {u}");
-        }
-        let _ = write!(m, " refused: {e}");
-        if let Some(u) = unit
-            && !matches!(e, crate::vars::RangeError::NotFinite)
-        {
-            let _ = write!(m, " {u}");
-        }
-        m
-    })
 }

@@ -11,11 +11,15 @@
 //!   nothing, returns `fmi2Error` and logs the call, the state and the states it is allowed in;
 //! - no panic crosses the C boundary: it becomes `fmi2Fatal`, its message sent to the logger;
 //! - NULL pointers, unknown value references, wrong types, values outside the XML's
-//!   `min`/`max`, wrong GUID or `fmuType` and bad `resourceLocation` are refused with a message;
+//!   `min`/`max` (or, where it declares none, non-finite Reals), wrong GUID or `fmuType` and
+//!   bad `resourceLocation` are refused with a message; every value `fmi2Set*` refuses gets
+//!   the same one, naming the variable, its value reference, the value and the range with its
+//!   unit ([`VariableInfo::check_value`]);
 //! - messages reach the importer's logger through a `"%s"` format; errors always, other
 //!   categories as `fmi2SetDebugLogging` asks;
 //! - FMU states are opaque handles checked on every use, serialized with a format version, the
-//!   GUID and a checksum;
+//!   GUID and a checksum; a deserialized state's parameters and inputs are checked against the
+//!   table like values being set;
 //! - no global mutable state: instances are independent, on any thread.
 
 pub mod export;

@@ -77,9 +77,10 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn info() -> &'static ModelInfo;
 
     /// Builds the model from the parameters and initial inputs in `vars` at
-    /// `fmi2ExitInitializationMode`: validates them (an error names the variable, the value
-    /// and what was expected), allocates everything the steps need and writes the initial
-    /// outputs into `vars`.
+    /// `fmi2ExitInitializationMode`: checks what the variable table cannot say, such as
+    /// relations between parameters (an error names the variable, the value and what was
+    /// expected; every value is already inside its `min`/`max`, which `fmi2Set*` enforces),
+    /// allocates everything the steps need and writes the initial outputs into `vars`.
     fn initialize(vars: &mut Self::Vars, env: &Environment) -> Result<Self, String>;
 
     /// Advances from `time` by `step` seconds. Inputs are read from `vars`, outputs written
@@ -93,8 +94,9 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     ) -> Result<StepOutcome, String>;
 
     /// Called by `fmi2DeSerializeFMUstate` on a model decoded from bytes, which may have
-    /// been altered: checks what initialisation would have validated (an error names what is
-    /// wrong). The default accepts.
+    /// been altered, once the export layer has found every parameter and input of `vars`
+    /// inside its limits: checks what initialisation would have checked, and that the model
+    /// agrees with `vars` (an error names what is wrong). The default accepts.
     fn check_restored(&self, _vars: &Self::Vars) -> Result<(), String> {
         Ok(())
     }

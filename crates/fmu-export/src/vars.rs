@@ -93,44 +93,69 @@ impl VariableInfo {
             && !matches!(self.variability, Variability::Constant)
     }
 
-    /// A value set for this variable, checked against the declared range.
-    pub fn check_range(&self, value: f64) -> Result<(), RangeError> {
-        if value.is_nan() || value.is_infinite() {
-            return Err(RangeError::NotFinite);
+    /// The values `fmi2Set*` accepts, `[low, high]`: the XML's `min` and `max`, and where one
+    /// is not declared the type's own limit (every finite Real, every 32-bit Integer). `None`
+    /// for Boolean and String variables, which take any value of their type.
+    pub fn limits(&self) -> Option<(f64, f64)> {
+        let (low, high) = match self.var_type {
+            VarType::Real => (f64::MIN, f64::MAX),
+            VarType::Integer => (f64::from(i32::MIN), f64::from(i32::MAX)),
+            VarType::Boolean | VarType::String => return None,
+        };
+        Some((self.min.unwrap_or(low), self.max.unwrap_or(high)))
+    }
+
+    /// Checks a Real or Integer value (an Integer as `f64`, which holds it exactly) against
+    /// [`limits`](Self::limits); NaN and ±Inf are outside. The error is the message every
+    /// refused value gets, whatever the FMU:
+    /// ``"`name` (valueReference vr) = value unit refused: expected a finite value in [low,
+    /// high] unit"`` (for an Integer: `an integer in [low, high]`), where a bound the XML does
+    /// not declare shows as `(-inf` or `inf)` and a dimensionless unit (`"1"`) is left out.
+    pub fn check_value(&self, value: f64) -> Result<(), String> {
+        let Some((low, high)) = self.limits() else {
+            return Ok(());
+        };
+        if (low..=high).contains(&value) {
+            return Ok(());
         }
-        if let Some(min) = self.min
-            && value < min
-        {
-            return Err(RangeError::BelowMin(min));
-        }
-        if let Some(max) = self.max
-            && value > max
-        {
-            return Err(RangeError::AboveMax(max));
-        }
-        Ok(())
+        let unit = match self.unit {
+            Some(u) if u != "1" => format!(" {u}"),
+            _ => String::new(),
+        };
+        let integer = self.var_type == VarType::Integer;
+        let shown = |x: f64| {
+            if integer {
+                format!("{}", x as i64)
+            } else {
+                Number(x).to_string()
+            }
+        };
+        let low = match self.min {
+            Some(m) => format!("[{}", shown(m)),
+            None if integer => format!("[{}", i32::MIN),
+            None => "(-inf".to_owned(),
+        };
+        let high = match self.max {
+            Some(m) => format!("{}]", shown(m)),
+            None if integer => format!("{}]", i32::MAX),
+            None => "inf)".to_owned(),
+        };
+        Err(format!(
+            "`{}` (valueReference {}) = {}{unit} refused: expected {} in {low}, {high}{unit}",
+            self.name,
+            self.value_reference,
+            shown(value),
+            if integer {
+                "an integer"
+            } else {
+                "a finite value"
+            },
+        ))
     }
 }
 
-/// Why a value is outside what a variable accepts.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum RangeError {
-    NotFinite,
-    BelowMin(f64),
-    AboveMax(f64),
-}
-
-impl fmt::Display for RangeError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            RangeError::NotFinite => f.write_str("expected a finite number"),
-            RangeError::BelowMin(m) => write!(f, "expected at least {}", Number(*m)),
-            RangeError::AboveMax(m) => write!(f, "expected at most {}", Number(*m)),
-        }
-    }
-}
-
-/// A number as people write it: plain between 1e-3 and 1e6, in exponent form outside.
+/// A number as people write it, with the digits that give back the same `f64`: plain between
+/// 1e-3 and 1e6, in exponent form outside.
 #[derive(Debug, Clone, Copy)]
 pub struct Number(pub f64);
 
@@ -175,6 +200,23 @@ impl ModelInfo {
     /// The variable called `name`.
     pub fn by_name(&self, name: &str) -> Option<&'static VariableInfo> {
         self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// Checks that every parameter and input in `vars` holds a value `fmi2Set*` would accept
+    /// (for variables restored from bytes, which may have been altered); the error is the
+    /// message [`VariableInfo::check_value`] gives the first one outside its limits.
+    pub fn check_settable_values(&self, vars: &impl VariableStore) -> Result<(), String> {
+        for v in self.variables.iter().filter(|v| v.is_settable()) {
+            let value = match v.var_type {
+                VarType::Real => vars.get_real(v.value_reference),
+                VarType::Integer => vars.get_integer(v.value_reference).map(f64::from),
+                VarType::Boolean | VarType::String => None,
+            };
+            if let Some(x) = value {
+                v.check_value(x)?;
+            }
+        }
+        Ok(())
     }
 }
 

@@ -1,8 +1,10 @@
 //! The export layer through its C API, with a tiny model: y = ∫ gain·u dt.
 
-use fmu_export::harness::{Fmu, FmuState, InstantiateArgs, free_null, null_component_calls};
+use fmu_export::harness::{
+    Fmu, FmuState, InstantiateArgs, checks, free_null, null_component_calls,
+};
 
-use fmu_test_model::{GUID, fmi2, vr};
+use fmu_test_model::{GUID, MODEL_INFO, fmi2, vr};
 
 const OK: i32 = 0;
 const DISCARD: i32 = 2;
@@ -133,13 +135,31 @@ fn variable_access_is_checked() {
     );
     assert_eq!(f.set_real(&[vr::Y], &[1.0]), ERROR);
     assert!(f.last_message().unwrap().contains("cannot be set"));
-    // Range and finiteness from the XML's min/max.
-    assert_eq!(f.set_real(&[vr::GAIN], &[-1.0]), ERROR);
-    let m = f.last_message().unwrap();
-    assert!(m.contains("`gain`") && m.contains("at least"), "{m}");
-    assert_eq!(f.set_real(&[vr::U], &[f64::NAN]), ERROR);
-    assert!(f.last_message().unwrap().contains("finite"));
-    assert_eq!(f.set_integer(&[vr::MODE], &[7]), ERROR);
+    // Range from the XML's min/max, else the type's (a finite Real), in one message format.
+    let refused = |status: i32, message: &str| {
+        assert_eq!(status, ERROR, "{message}");
+        assert_eq!(f.last_message().unwrap(), message);
+    };
+    refused(
+        f.set_real(&[vr::GAIN], &[-1.0]),
+        "fmi2SetReal: `gain` (valueReference 1) = -1 1/s refused: expected a finite value in [0, 100] 1/s",
+    );
+    refused(
+        f.set_real(&[vr::GAIN], &[100.0f64.next_up()]),
+        "fmi2SetReal: `gain` (valueReference 1) = 100.00000000000001 1/s refused: expected a finite value in [0, 100] 1/s",
+    );
+    refused(
+        f.set_real(&[vr::U], &[f64::NAN]),
+        "fmi2SetReal: `u` (valueReference 0) = NaN m refused: expected a finite value in (-inf, inf) m",
+    );
+    refused(
+        f.set_real(&[vr::LIMIT], &[f64::NEG_INFINITY]),
+        "fmi2SetReal: `limit` (valueReference 5) = -inf m refused: expected a finite value in (-inf, inf) m",
+    );
+    refused(
+        f.set_integer(&[vr::MODE], &[7]),
+        "fmi2SetInteger: `mode` (valueReference 9) = 7 refused: expected an integer in [0, 2]",
+    );
     // A refused multi-value call changes nothing.
     assert_eq!(f.set_real(&[vr::U, vr::GAIN], &[5.0, 1e6]), ERROR);
     assert_eq!(f.initialize(0.0, None, &[]), OK);
@@ -197,6 +217,20 @@ fn do_step_arguments_are_checked() {
         OK,
         "a step ending at the stop time is allowed"
     );
+}
+
+/// The walk both FMUs' tests run, on the test model: every limit accepted, every value just
+/// outside refused with the one message, in every state the variable can be set in.
+#[test]
+fn every_range_is_enforced_with_one_message() {
+    let walk = checks::every_range_is_enforced(fmi2::API, GUID, &MODEL_INFO);
+    // u, gain, limit, fail_at, panic_at (Real) and mode (Integer), in Instantiated and
+    // InitializationMode; the input u also in StepComplete.
+    assert_eq!(walk.variables, 6);
+    assert_eq!(walk.accepted, 2 * (6 * 2 + 1));
+    // Outside an undeclared Real range: -Inf, +Inf, NaN; outside gain's [0, 100] also the
+    // next values below 0 and above 100; outside mode's [0, 2]: -1 and 3.
+    assert_eq!(walk.refused, 3 * 3 + 2 * (5 + 3 * 3 + 2));
 }
 
 #[test]
@@ -269,6 +303,20 @@ fn bad_serialized_states_are_rejected() {
         f.serialize_fmu_state_sized(s, 3),
         ERROR,
         "wrong buffer size"
+    );
+    // A well-sealed state whose parameter was altered to a value fmi2SetReal refuses.
+    assert_eq!(f.set_real(&[vr::GAIN], &[37.25]), OK);
+    let s = f.get_fmu_state(Some(s)).unwrap();
+    let bytes = f.serialize_fmu_state(s).unwrap();
+    let mut payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
+    let gain = 37.25f64.to_le_bytes();
+    let at = payload.windows(8).position(|w| w == gain).unwrap();
+    payload[at..at + 8].copy_from_slice(&1e6f64.to_le_bytes());
+    let altered = fmu_export::serial::seal(GUID, &payload);
+    assert_eq!(f.deserialize_fmu_state(&altered), Err(ERROR));
+    assert_eq!(
+        f.last_message().unwrap(),
+        "fmi2DeSerializeFMUstate: inconsistent FMU state: `gain` (valueReference 1) = 1e6 1/s refused: expected a finite value in [0, 100] 1/s"
     );
     // Still usable.
     assert_eq!(f.do_step(0.0, 0.1), OK);

@@ -648,16 +648,11 @@ pub mod checks {
         }
     }
 
-    /// The message the export layer logs when `fmi2SetReal`/`fmi2SetInteger` refuses `value`
-    /// for `v`, written out from the variable table: the one format of every refused value,
-    /// whatever the FMU.
+    /// What the export layer says when it refuses `value` for `v` (after the name of the call),
+    /// written out from the variable table: the one format of every refused value, whatever
+    /// the FMU.
     pub fn refusal(v: &VariableInfo, value: f64) -> String {
         let integer = v.var_type == VarType::Integer;
-        let call = if integer {
-            "fmi2SetInteger"
-        } else {
-            "fmi2SetReal"
-        };
         let shown = |x: f64| {
             if integer {
                 format!("{}", x as i64)
@@ -686,7 +681,7 @@ pub mod checks {
             "a finite value"
         };
         format!(
-            "{call}: `{}` (valueReference {}) = {}{unit} refused: expected {what} in {low}, {high}{unit}",
+            "`{}` (valueReference {}) = {}{unit} refused: expected {what} in {low}, {high}{unit}",
             v.name,
             v.value_reference,
             shown(value)
@@ -739,7 +734,7 @@ pub mod checks {
     /// InitializationMode and, for inputs, in StepComplete: both limits of its range
     /// ([`VariableInfo::limits`]: the XML's `min`/`max`, else the type's) are accepted by
     /// `fmi2Set*` (and read back bit for bit where `fmi2Get*` is allowed); each value
-    /// [`just_outside`] is refused with `fmi2Error` and exactly the message [`refusal`] writes,
+    /// [`just_outside`] is refused with `fmi2Error` and exactly the message [`refusal`] says,
     /// and leaves the value as it was. The variable is put back to its start value before
     /// initialisation, which must succeed.
     pub fn every_range_is_enforced(api: Api, guid: &str, info: &'static ModelInfo) -> RangeWalk {
@@ -771,7 +766,14 @@ pub mod checks {
                 }
                 for x in just_outside(v) {
                     assert_eq!(set(f, v, x), ERROR, "{} = {x} in {state}", v.name);
-                    assert_eq!(f.last_message().unwrap_or_default(), refusal(v, x));
+                    let call = match v.var_type {
+                        VarType::Integer => "fmi2SetInteger",
+                        _ => "fmi2SetReal",
+                    };
+                    assert_eq!(
+                        f.last_message().unwrap_or_default(),
+                        format!("{call}: {}", refusal(v, x))
+                    );
                     if read_back {
                         assert_eq!(
                             get_number(f, v),

@@ -24,6 +24,7 @@
     providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1"/>
+    <Unit name="1/K"><BaseUnit K="-1"/></Unit>
     <Unit name="J/K"><BaseUnit kg="1" m="2" s="-2" K="-1"/></Unit>
     <Unit name="K"><BaseUnit K="1"/></Unit>
     <Unit name="N.m.s"><BaseUnit kg="1" m="2" s="-1"/></Unit>
@@ -108,7 +109,7 @@
     <!-- 28 --><ScalarVariable name="rotor_mass" valueReference="1000" causality="parameter" variability="fixed" description="Rotor mass m_r.">
       <Real start="10.0" min="0.01" max="1e5" unit="kg"/></ScalarVariable>
     <!-- 29 --><ScalarVariable name="rotor_polar_inertia" valueReference="1001" causality="parameter" variability="fixed" description="Polar moment of inertia about the centre of mass J_c.">
-      <Real start="0.02" min="0" max="1e4" unit="kg.m2"/></ScalarVariable>
+      <Real start="0.02" min="1e-9" max="1e4" unit="kg.m2"/></ScalarVariable>
     <!-- 30 --><ScalarVariable name="journal_radius" valueReference="1002" causality="parameter" variability="fixed" description="Journal (rotor sleeve) radius r at the TDB.">
       <Real start="0.025" min="1e-3" max="1" unit="m"/></ScalarVariable>
     <!-- 31 --><ScalarVariable name="clearance" valueReference="1003" causality="parameter" variability="fixed" description="Nominal radial clearance c between journal and TDB inner race bore at ambient temperature; the worn bore has clearance + clearance_wear. The OrbitIdentifier has its own clearance parameter.">
@@ -126,9 +127,9 @@
     <!-- 37 --><ScalarVariable name="initial_rotor_angle" valueReference="1009" causality="parameter" variability="fixed" description="Rotor angle θ_r at t = 0 (direction of the unbalance from +x).">
       <Real start="0.0" min="-1e3" max="1e3" unit="rad"/></ScalarVariable>
     <!-- 38 --><ScalarVariable name="initial_x" valueReference="1010" causality="parameter" variability="fixed" description="Rotor centre x at t = 0, relative to the TDB centre, |(x, y)| less than clearance + clearance_wear.">
-      <Real start="0.0" unit="m"/></ScalarVariable>
+      <Real start="0.0" min="-5e-3" max="5e-3" unit="m"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="initial_y" valueReference="1011" causality="parameter" variability="fixed" description="Rotor centre y (vertical, up) at t = 0.">
-      <Real start="0.0" unit="m"/></ScalarVariable>
+      <Real start="0.0" min="-5e-3" max="5e-3" unit="m"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="initial_vx" valueReference="1012" causality="parameter" variability="fixed" description="Rotor centre x velocity at t = 0.">
       <Real start="0.0" min="-10" max="10" unit="m/s"/></ScalarVariable>
     <!-- 41 --><ScalarVariable name="initial_vy" valueReference="1013" causality="parameter" variability="fixed" description="Rotor centre y velocity at t = 0.">
@@ -150,7 +151,7 @@
     <!-- 49 --><ScalarVariable name="friction_regularization_velocity" valueReference="1021" causality="parameter" variability="fixed" description="Regularisation velocity v₀ of tanh(v_slip/v₀).">
       <Real start="0.05" min="1e-5" max="1" unit="m/s"/></ScalarVariable>
     <!-- 50 --><ScalarVariable name="friction_temperature_coefficient" valueReference="1022" causality="parameter" variability="fixed" description="Linear temperature dependence of μ: μ(T) = μ (1 + k (T_race − T_amb)), clamped to ≥ 0.">
-      <Real start="0.0" min="-0.1" max="0.1"/></ScalarVariable>
+      <Real start="0.0" min="-0.1" max="0.1" unit="1/K"/></ScalarVariable>
     <!-- 51 --><ScalarVariable name="race_inertia" valueReference="1023" causality="parameter" variability="fixed" description="Inner race polar moment of inertia J_i (race plus the share of balls and cage).">
       <Real start="2e-05" min="1e-7" max="10" unit="kg.m2"/></ScalarVariable>
     <!-- 52 --><ScalarVariable name="race_viscous_drag" valueReference="1024" causality="parameter" variability="fixed" description="Viscous drag coefficient on the inner race c_d.">
@@ -180,9 +181,9 @@
     <!-- 64 --><ScalarVariable name="initial_rotor_temperature" valueReference="1036" causality="parameter" variability="fixed" description="Rotor sleeve temperature at t = 0.">
       <Real start="293.15" min="1" max="2000" unit="K"/></ScalarVariable>
     <!-- 65 --><ScalarVariable name="race_heat_capacity" valueReference="1037" causality="parameter" variability="fixed" description="Heat capacity of the inner race node C_i.">
-      <Real start="25.0" min="0" max="1e7" unit="J/K"/></ScalarVariable>
+      <Real start="25.0" min="1e-3" max="1e7" unit="J/K"/></ScalarVariable>
     <!-- 66 --><ScalarVariable name="rotor_heat_capacity" valueReference="1038" causality="parameter" variability="fixed" description="Heat capacity of the rotor sleeve node C_r.">
-      <Real start="150.0" min="0" max="1e7" unit="J/K"/></ScalarVariable>
+      <Real start="150.0" min="1e-3" max="1e7" unit="J/K"/></ScalarVariable>
     <!-- 67 --><ScalarVariable name="heat_partition" valueReference="1039" causality="parameter" variability="fixed" description="Share β of the frictional heat that flows into the race (the rest into the rotor sleeve).">
       <Real start="0.5" min="0" max="1" unit="1"/></ScalarVariable>
     <!-- 68 --><ScalarVariable name="race_housing_conductance" valueReference="1040" causality="parameter" variability="fixed" description="Conductance from the race to the housing (held at T_amb).">
@@ -194,9 +195,9 @@
     <!-- 71 --><ScalarVariable name="thermal_growth" valueReference="1043" causality="parameter" variability="fixed" description="true: thermal growth of race and rotor shrinks the clearance.">
       <Boolean start="true"/></ScalarVariable>
     <!-- 72 --><ScalarVariable name="race_expansion_coefficient" valueReference="1044" causality="parameter" variability="fixed" description="Linear expansion coefficient of the race.">
-      <Real start="1.2e-05" min="0" max="1e-4"/></ScalarVariable>
+      <Real start="1.2e-05" min="0" max="1e-4" unit="1/K"/></ScalarVariable>
     <!-- 73 --><ScalarVariable name="rotor_expansion_coefficient" valueReference="1045" causality="parameter" variability="fixed" description="Linear expansion coefficient of the rotor sleeve.">
-      <Real start="1.2e-05" min="0" max="1e-4"/></ScalarVariable>
+      <Real start="1.2e-05" min="0" max="1e-4" unit="1/K"/></ScalarVariable>
     <!-- 74 --><ScalarVariable name="race_wall_thickness" valueReference="1046" causality="parameter" variability="fixed" description="Radial wall thickness of the inner race: a constrained hot race grows inward by α_i w_i ΔT_i.">
       <Real start="0.005" min="0" max="0.5" unit="m"/></ScalarVariable>
     <!-- 75 --><ScalarVariable name="rel_tol" valueReference="1047" causality="parameter" variability="fixed" description="Relative tolerance of the Dormand–Prince 5(4) error control.">

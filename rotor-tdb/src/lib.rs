@@ -2,13 +2,17 @@
 //! touchdown bearing, the plant of [`rotor_dynamics`] behind the variables of
 //! `modelDescription.xml`.
 //!
-//! Every parameter of the XML is a field of [`PlantParams`] with the same name; the mapping is
-//! by name (through serde), and a test checks that the two lists and the start values agree.
+//! Every parameter of the XML is the field of [`PlantParams`] with the same name:
+//! [`plant_params`] copies the generated [`Parameters`] into it (the compiler checks that every
+//! field of the plant is given), and the tests check that each parameter reaches the field of
+//! its name and that the XML's start values are the plant's defaults. Ranges are the XML's,
+//! enforced by the export layer; the plant checks the relations between parameters.
+//!
 //! The plant's clock starts at the experiment's start time: `t = startTime` is the instant the
 //! AMB lets go (with zero `amb_force_x`, `amb_force_y`) or the start of the run.
 #![deny(unsafe_code)]
 
-use fmu_export::{Causality, Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
+use fmu_export::{Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
 use rotor_dynamics::{Outputs, Plant, PlantError, PlantParams};
 use serde::{Deserialize, Serialize};
 
@@ -17,24 +21,77 @@ use serde::{Deserialize, Serialize};
 pub mod model_description {
     include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 }
-use model_description::{MODEL_INFO, Variables};
+use model_description::{MODEL_INFO, Parameters, Variables};
 
-/// The plant parameters held in the FMU variables.
-pub fn params_from(vars: &Variables) -> Result<PlantParams, String> {
-    let all = serde_json::to_value(vars).map_err(|e| format!("internal error: {e}"))?;
-    let serde_json::Value::Object(all) = all else {
-        return Err("internal error: variables are not a struct".into());
-    };
-    let params: serde_json::Map<String, serde_json::Value> = all
-        .into_iter()
-        .filter(|(name, _)| {
-            MODEL_INFO
-                .by_name(name)
-                .is_some_and(|v| v.causality == Causality::Parameter)
-        })
-        .collect();
-    serde_json::from_value(serde_json::Value::Object(params))
-        .map_err(|e| format!("the parameters do not fit the plant model: {e}"))
+/// The plant parameters from the parameter variables, field by field.
+pub fn plant_params(p: &Parameters) -> PlantParams {
+    PlantParams {
+        rotor_mass: p.rotor_mass,
+        rotor_polar_inertia: p.rotor_polar_inertia,
+        journal_radius: p.journal_radius,
+        clearance: p.clearance,
+        unbalance: p.unbalance,
+        gravity: p.gravity,
+        initial_speed: p.initial_speed,
+        constant_speed: p.constant_speed,
+        rotor_drag_coefficient: p.rotor_drag_coefficient,
+        initial_rotor_angle: p.initial_rotor_angle,
+        initial_x: p.initial_x,
+        initial_y: p.initial_y,
+        initial_vx: p.initial_vx,
+        initial_vy: p.initial_vy,
+        contact_stiffness: p.contact_stiffness,
+        contact_exponent: p.contact_exponent,
+        restitution: p.restitution,
+        min_impact_velocity: p.min_impact_velocity,
+        friction_coefficient: p.friction_coefficient,
+        stribeck_ratio: p.stribeck_ratio,
+        stribeck_velocity: p.stribeck_velocity,
+        friction_regularization_velocity: p.friction_regularization_velocity,
+        friction_temperature_coefficient: p.friction_temperature_coefficient,
+        race_inertia: p.race_inertia,
+        race_viscous_drag: p.race_viscous_drag,
+        race_load_drag_coefficient: p.race_load_drag_coefficient,
+        race_pitch_diameter: p.race_pitch_diameter,
+        initial_race_speed: p.initial_race_speed,
+        race_seized: p.race_seized,
+        race_seize_time: p.race_seize_time,
+        rigid_support: p.rigid_support,
+        tdb_mass: p.tdb_mass,
+        support_stiffness: p.support_stiffness,
+        support_damping: p.support_damping,
+        ambient_temperature: p.ambient_temperature,
+        initial_race_temperature: p.initial_race_temperature,
+        initial_rotor_temperature: p.initial_rotor_temperature,
+        race_heat_capacity: p.race_heat_capacity,
+        rotor_heat_capacity: p.rotor_heat_capacity,
+        heat_partition: p.heat_partition,
+        race_housing_conductance: p.race_housing_conductance,
+        race_convection_conductance: p.race_convection_conductance,
+        rotor_convection_conductance: p.rotor_convection_conductance,
+        thermal_growth: p.thermal_growth,
+        race_expansion_coefficient: p.race_expansion_coefficient,
+        rotor_expansion_coefficient: p.rotor_expansion_coefficient,
+        race_wall_thickness: p.race_wall_thickness,
+        rel_tol: p.rel_tol,
+        abs_tol: p.abs_tol,
+        max_step: p.max_step,
+        min_step: p.min_step,
+        // The XML keeps max_steps ≥ 1; a negative count would be no steps at all.
+        max_steps: u32::try_from(p.max_steps).unwrap_or(0),
+        truth_window: p.truth_window,
+        truth_duty_threshold: p.truth_duty_threshold,
+        truth_whirl_turns: p.truth_whirl_turns,
+        sensor_noise_std: p.sensor_noise_std,
+        noise_seed: p.noise_seed,
+        clearance_wear: p.clearance_wear,
+        sensor_offset_x: p.sensor_offset_x,
+        sensor_offset_y: p.sensor_offset_y,
+        sensor_gain_x: p.sensor_gain_x,
+        sensor_gain_y: p.sensor_gain_y,
+        sensor_runout: p.sensor_runout,
+        sensor_runout_phase: p.sensor_runout_phase,
+    }
 }
 
 fn write_outputs(vars: &mut Variables, o: &Outputs) {
@@ -80,8 +137,7 @@ impl FmuModel for RotorTdb {
     }
 
     fn initialize(vars: &mut Variables, env: &Environment) -> Result<Self, String> {
-        let params = params_from(vars)?;
-        let mut plant = Plant::new(params).map_err(|e| e.to_string())?;
+        let mut plant = Plant::new(plant_params(&vars.parameters())).map_err(|e| e.to_string())?;
         plant.set_amb_force(vars.amb_force_x, vars.amb_force_y);
         write_outputs(vars, &plant.outputs());
         Ok(RotorTdb {
@@ -90,14 +146,15 @@ impl FmuModel for RotorTdb {
         })
     }
 
-    /// A deserialized plant must carry valid parameters, the same as the parameter
-    /// variables: altered bytes could otherwise ask for, say, a min_step of 1e-300.
+    /// A deserialized plant must carry the parameters of the parameter variables (which the
+    /// export layer has found inside their ranges), and they must keep the plant's relations:
+    /// altered bytes could otherwise ask for, say, a min_step of 1e-300.
     fn check_restored(&self, vars: &Variables) -> Result<(), String> {
         let p = self.plant.params();
-        p.validate().map_err(|e| e.to_string())?;
-        if *p != params_from(vars)? {
+        if *p != plant_params(&vars.parameters()) {
             return Err("the plant's parameters differ from the parameter variables".into());
         }
+        p.validate().map_err(|e| e.to_string())?;
         if !self.plant.settings_are_consistent() {
             return Err("the plant's derived constants do not follow from its parameters".into());
         }
@@ -166,60 +223,13 @@ fmu_export::export_fmu!(RotorTdb);
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmu_export::{VarType, VariableStore};
 
-    /// The XML's parameters are exactly the plant's, with the plant's defaults as start values.
+    /// The XML's start values are the plant's defaults, every field of them.
     #[test]
-    fn xml_parameters_match_the_plant() {
-        let defaults = serde_json::to_value(PlantParams::default()).unwrap();
-        let defaults = defaults.as_object().unwrap();
-        let params: Vec<_> = MODEL_INFO
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Parameter)
-            .collect();
-        for v in &params {
-            assert!(
-                defaults.contains_key(v.name),
-                "XML parameter `{}` is not a plant parameter",
-                v.name
-            );
-        }
-        for name in defaults.keys() {
-            assert!(
-                params.iter().any(|v| v.name == name),
-                "plant parameter `{name}` is missing from modelDescription.xml"
-            );
-        }
+    fn xml_start_values_are_the_plant_defaults() {
         assert_eq!(
-            params_from(&Variables::default()).unwrap(),
+            plant_params(&Variables::default().parameters()),
             PlantParams::default()
         );
-        // Start values in the XML equal the plant's defaults, variable by variable.
-        let vars = Variables::default();
-        for v in &params {
-            let d = &defaults[v.name];
-            match v.var_type {
-                VarType::Real => assert_eq!(
-                    vars.get_real(v.value_reference).unwrap(),
-                    d.as_f64().unwrap(),
-                    "{}",
-                    v.name
-                ),
-                VarType::Integer => assert_eq!(
-                    i64::from(vars.get_integer(v.value_reference).unwrap()),
-                    d.as_i64().unwrap(),
-                    "{}",
-                    v.name
-                ),
-                VarType::Boolean => assert_eq!(
-                    vars.get_boolean(v.value_reference).unwrap(),
-                    d.as_bool().unwrap(),
-                    "{}",
-                    v.name
-                ),
-                VarType::String => panic!("no String parameters"),
-            }
-        }
     }
 }

@@ -65,17 +65,12 @@ fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
             (*name, *x, parameter)
         })
         .collect();
+    // The initial position inside the bore, here of the default clearance.
     let expected: &[(&str, f64, &str)] = &[
-        ("rotor_mass", 0.01, "rotor_mass"),
-        ("rotor_polar_inertia", 0.0, "rotor_polar_inertia"),
-        ("initial_x", f64::MIN, "initial_x"),
-        ("initial_x", f64::MAX, "initial_x"),
-        ("initial_y", f64::MIN, "initial_y"),
-        ("initial_y", f64::MAX, "initial_y"),
-        ("race_heat_capacity", 0.0, "race_heat_capacity"),
-        ("rotor_heat_capacity", 0.0, "rotor_heat_capacity"),
-        ("truth_duty_threshold", 0.0, "truth_duty_threshold"),
-        ("truth_whirl_turns", 0.0, "truth_whirl_turns"),
+        ("initial_x", -5e-3, "initial_x"),
+        ("initial_x", 5e-3, "initial_x"),
+        ("initial_y", -5e-3, "initial_x"),
+        ("initial_y", 5e-3, "initial_x"),
     ];
     assert_eq!(got, expected, "{refused:#?}");
 }
@@ -84,15 +79,17 @@ fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
 /// fmi2ExitInitializationMode naming the parameter and the relation; Reset leads out.
 #[test]
 fn parameters_that_break_a_relation_are_refused_at_initialisation() {
-    let c = 2.5e-4;
-    let cases: &[(&[(u32, f64)], &str, &str)] = &[
+    const C: f64 = 2.5e-4;
+    /// Values set, the parameter the message names, the relation it states.
+    type Case = (&'static [(u32, f64)], &'static str, &'static str);
+    let cases: &[Case] = &[
         (
-            &[(vr::INITIAL_X, 0.9 * c), (vr::INITIAL_Y, -0.9 * c)],
+            &[(vr::INITIAL_X, 0.9 * C), (vr::INITIAL_Y, -0.9 * C)],
             "initial_x",
             "inside the clearance",
         ),
         (
-            &[(vr::INITIAL_Y, -1.2 * c), (vr::CLEARANCE_WEAR, 0.1 * c)],
+            &[(vr::INITIAL_Y, -1.2 * C), (vr::CLEARANCE_WEAR, 0.1 * C)],
             "initial_x",
             "clearance + clearance_wear",
         ),
@@ -241,8 +238,8 @@ fn an_enormous_step_is_discarded_at_once() {
 
 /// Regression (found by fuzzing DeSerializeFMUstate): a well-sealed state whose plant
 /// parameters were altered (here min_step 1e-300) was accepted, and stepping it then ran for
-/// minutes. The restored plant's parameters are now validated and compared with the
-/// parameter variables.
+/// minutes. The restored plant's parameters must now be those of the parameter variables,
+/// which the export layer checks against their ranges.
 #[test]
 fn a_deserialized_state_with_altered_plant_parameters_is_refused() {
     let marker = 3.21e-13;
@@ -250,7 +247,7 @@ fn a_deserialized_state_with_altered_plant_parameters_is_refused() {
     assert_eq!(f.do_step(0.0, 1e-3), OK);
     let s = f.get_fmu_state(None).unwrap();
     let bytes = f.serialize_fmu_state(s).unwrap();
-    let mut payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
+    let payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
     let pattern = marker.to_le_bytes();
     let at: Vec<usize> = payload
         .windows(8)
@@ -262,16 +259,28 @@ fn a_deserialized_state_with_altered_plant_parameters_is_refused() {
         at.len() >= 2,
         "the variables and the plant both hold min_step: {at:?}"
     );
+    let altered = |places: &[usize]| {
+        let mut p = payload.clone();
+        for i in places {
+            p[*i..*i + 8].copy_from_slice(&1e-300f64.to_le_bytes());
+        }
+        fmu_export::serial::seal(GUID, &p)
+    };
     // The first is the variable; the others are the plant's copy.
-    for i in &at[1..] {
-        payload[*i..*i + 8].copy_from_slice(&1e-300f64.to_le_bytes());
-    }
-    let sealed = fmu_export::serial::seal(GUID, &payload);
-    assert_eq!(f.deserialize_fmu_state(&sealed), Err(ERROR));
-    let m = message(&f);
-    assert!(
-        m.contains("inconsistent FMU state") && m.contains("min_step"),
-        "{m}"
+    assert_eq!(f.deserialize_fmu_state(&altered(&at[1..])), Err(ERROR));
+    assert_eq!(
+        message(&f),
+        "fmi2DeSerializeFMUstate: inconsistent FMU state: the plant's parameters differ from the parameter variables"
+    );
+    // Both: the variable is outside its range, refused as fmi2SetReal would refuse it.
+    assert_eq!(f.deserialize_fmu_state(&altered(&at)), Err(ERROR));
+    let v = MODEL_INFO.by_name("min_step").unwrap();
+    assert_eq!(
+        message(&f),
+        format!(
+            "fmi2DeSerializeFMUstate: inconsistent FMU state: {}",
+            checks::refusal(v, 1e-300)
+        )
     );
     // The untouched bytes still deserialize.
     assert!(f.deserialize_fmu_state(&bytes).is_ok());

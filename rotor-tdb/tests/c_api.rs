@@ -166,10 +166,10 @@ fn invalid_parameters_name_the_variable() {
     let m = f.last_message().unwrap();
     assert!(m.contains("`rotor_mass`") && m.contains("-1"), "{m}");
     assert_eq!(f.set_real(&[vr::CLEARANCE], &[f64::NAN]), ERROR);
-    // Inside the XML range but inconsistent: the plant's own validation names it.
+    // Inside the XML range but outside the bore: the plant's relation check names it.
     assert_eq!(f.setup_experiment(None, 0.0, None), OK);
     assert_eq!(f.enter_initialization_mode(), OK);
-    assert_eq!(f.set_real(&[vr::INITIAL_X], &[1.0]), OK);
+    assert_eq!(f.set_real(&[vr::INITIAL_X], &[1e-3]), OK);
     assert_eq!(f.exit_initialization_mode(), ERROR);
     assert!(
         f.last_message().unwrap().contains("initial_x"),

@@ -1,4 +1,5 @@
-//! Parameters of the rotor–TDB plant: the reference machine, ranges and validation.
+//! Parameters of the rotor–TDB plant: the reference machine and the relations between
+//! parameters the plant needs.
 //!
 //! Every field of [`PlantParams`] is an FMU parameter of RotorTdb and a key of the scenario
 //! JSON files (`scenarios/*.json`), with the same snake_case name. All values are SI.
@@ -16,14 +17,18 @@ use serde::{Deserialize, Serialize};
 /// machines such as the HTR-10 helium blower rotor (≈ 240 kg, 5400 r/min); its numbers are
 /// those of `REFERENCE.md` §2 "orientation of magnitudes".
 ///
-/// Ranges in the field documentation are what [`PlantParams::validate`] accepts.
+/// The ranges in the field documentation are those of RotorTdb's `modelDescription.xml`, where
+/// they are decided (its FMU refuses a value outside them when it is set); the defaults are its
+/// start values, which a test of RotorTdb compares field by field.
+/// [`PlantParams::validate`] checks only what no single range can say: the relations between
+/// parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlantParams {
     // ---------------------------------------------------------------- rotor
-    /// Rotor mass `m_r` \[kg\], range (0.01, 1e5]. Default 10.
+    /// Rotor mass `m_r` \[kg\], range [0.01, 1e5]. Default 10.
     pub rotor_mass: f64,
-    /// Polar moment of inertia about the centre of mass `J_c` \[kg·m²\], range (0, 1e4].
+    /// Polar moment of inertia about the centre of mass `J_c` \[kg·m²\], range [1e-9, 1e4].
     /// Default 0.02 (shaft with a small disc).
     pub rotor_polar_inertia: f64,
     /// Journal (rotor sleeve) radius `r` at the TDB \[m\], range [1e-3, 1]. Default 0.025.
@@ -56,11 +61,11 @@ pub struct PlantParams {
     /// Rotor angle θ_r at t = 0 (direction of the unbalance from +x) \[rad\], range [−1e3, 1e3].
     /// Default 0.
     pub initial_rotor_angle: f64,
-    /// Rotor centre x at t = 0, relative to the TDB centre \[m\],
+    /// Rotor centre x at t = 0, relative to the TDB centre \[m\], range [−5e-3, 5e-3] and
     /// |(x, y)| < clearance + clearance_wear.
     /// Default 0 (centred by the AMB just before it fails).
     pub initial_x: f64,
-    /// Rotor centre y (vertical, up) at t = 0 \[m\]. Default 0.
+    /// Rotor centre y (vertical, up) at t = 0 \[m\], range [−5e-3, 5e-3]. Default 0.
     pub initial_y: f64,
     /// Rotor centre x velocity at t = 0 \[m/s\], range [−10, 10]. Default 0.
     pub initial_vx: f64,
@@ -138,10 +143,10 @@ pub struct PlantParams {
     pub initial_race_temperature: f64,
     /// Rotor sleeve temperature at t = 0 \[K\], range [1, 2000]. Default 293.15.
     pub initial_rotor_temperature: f64,
-    /// Heat capacity of the inner race node `C_i` \[J/K\], range (0, 1e7]. Default 25
+    /// Heat capacity of the inner race node `C_i` \[J/K\], range [1e-3, 1e7]. Default 25
     /// (≈ 55 g of bearing steel).
     pub race_heat_capacity: f64,
-    /// Heat capacity of the rotor sleeve node `C_r` \[J/K\], range (0, 1e7]. Default 150.
+    /// Heat capacity of the rotor sleeve node `C_r` \[J/K\], range [1e-3, 1e7]. Default 150.
     pub rotor_heat_capacity: f64,
     /// Share `β` of the frictional heat that flows into the race (the rest into the rotor
     /// sleeve) \[-\], range [0, 1]. Default 0.5 (steel on steel, equal effusivities).
@@ -175,8 +180,8 @@ pub struct PlantParams {
     pub abs_tol: f64,
     /// Largest integrator step \[s\], range [1e-7, 0.1]. Default 1e-3.
     pub max_step: f64,
-    /// Smallest integrator step before `advance_to` fails \[s\], range [1e-16, 1e-6].
-    /// Default 1e-12.
+    /// Smallest integrator step before `advance_to` fails \[s\], range [1e-16, 1e-6], below
+    /// `max_step`. Default 1e-12.
     pub min_step: f64,
     /// Most integrator steps (accepted plus rejected) in one `advance_to` call \[-\],
     /// range [1, 2^31). Default 50 000 000.
@@ -188,10 +193,10 @@ pub struct PlantParams {
     pub truth_window: f64,
     /// Contact duty (fraction of the window in contact) at and above which the contact
     /// counts as permanent (pendulum or full rub); below it, with some contact, the response
-    /// is rub and bouncing \[-\], range (0, 1]. Default 0.9.
+    /// is rub and bouncing \[-\], range [0, 1]. Default 0.9.
     pub truth_duty_threshold: f64,
     /// Span of the unwrapped contact angle within the window, in turns, at and above which a
-    /// permanent contact is full rub rather than pendulum vibration \[-\], range (0, 100].
+    /// permanent contact is full rub rather than pendulum vibration \[-\], range [0, 100].
     /// Default 1.
     pub truth_whirl_turns: f64,
 
@@ -297,7 +302,7 @@ impl Default for PlantParams {
     }
 }
 
-/// A parameter outside its allowed range.
+/// A parameter that breaks a relation with others the plant needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamError {
     /// The parameter name (the FMU variable / JSON key).
@@ -320,394 +325,49 @@ impl fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
-/// `lo <= v <= hi` (or `lo < v` when `open_lo`), finite.
-fn check(
-    name: &'static str,
-    v: f64,
-    lo: f64,
-    hi: f64,
-    open_lo: bool,
-    unit: &str,
-) -> Result<(), ParamError> {
-    let ok_lo = if open_lo { v > lo } else { v >= lo };
-    if v.is_finite() && ok_lo && v <= hi {
-        Ok(())
-    } else {
-        let lb = if open_lo { '(' } else { '[' };
+impl PlantParams {
+    /// Checks the relations between parameters that the plant needs and that no range of a
+    /// single parameter can express, each a named check with its own message:
+    /// [`initial_position_inside_the_bore`](Self::initial_position_inside_the_bore) and
+    /// [`min_step_below_max_step`](Self::min_step_below_max_step). The ranges of single
+    /// parameters are RotorTdb's `modelDescription.xml`'s, checked where values are set.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.initial_position_inside_the_bore()?;
+        self.min_step_below_max_step()
+    }
+
+    /// The rotor starts inside the worn bore: `sqrt(initial_x² + initial_y²) <
+    /// clearance + clearance_wear`.
+    pub fn initial_position_inside_the_bore(&self) -> Result<(), ParamError> {
+        let r0 = self.initial_x.hypot(self.initial_y);
+        let bore = self.worn_clearance();
+        if r0 < bore {
+            return Ok(());
+        }
+        let bound = if self.clearance_wear == 0.0 {
+            "clearance"
+        } else {
+            "clearance + clearance_wear"
+        };
         Err(ParamError {
-            name,
-            value: v,
-            expected: format!("a finite value in {lb}{lo:e}, {hi:e}] {unit}"),
+            name: "initial_x",
+            value: self.initial_x,
+            expected: format!(
+                "an initial position inside the clearance: sqrt(initial_x² + initial_y²) = {r0:e} m must be < {bound} = {bore:e} m"
+            ),
         })
     }
-}
 
-impl PlantParams {
-    /// Checks every parameter against its documented range and the cross-checks (initial
-    /// position inside the clearance, tolerances ordered).
-    pub fn validate(&self) -> Result<(), ParamError> {
-        let p = self;
-        check("rotor_mass", p.rotor_mass, 0.01, 1e5, true, "kg")?;
-        check(
-            "rotor_polar_inertia",
-            p.rotor_polar_inertia,
-            0.0,
-            1e4,
-            true,
-            "kg·m²",
-        )?;
-        check("journal_radius", p.journal_radius, 1e-3, 1.0, false, "m")?;
-        check("clearance", p.clearance, 1e-5, 5e-3, false, "m")?;
-        check("clearance_wear", p.clearance_wear, 0.0, 1e-3, false, "m")?;
-        check("unbalance", p.unbalance, 0.0, 1e-3, false, "m")?;
-        check("gravity", p.gravity, 0.0, 100.0, false, "m/s²")?;
-        check("initial_speed", p.initial_speed, 0.0, 1e5, false, "rad/s")?;
-        check(
-            "rotor_drag_coefficient",
-            p.rotor_drag_coefficient,
-            0.0,
-            10.0,
-            false,
-            "N·m·s",
-        )?;
-        check(
-            "initial_rotor_angle",
-            p.initial_rotor_angle,
-            -1e3,
-            1e3,
-            false,
-            "rad",
-        )?;
-        check("initial_x", p.initial_x, -5e-3, 5e-3, false, "m")?;
-        check("initial_y", p.initial_y, -5e-3, 5e-3, false, "m")?;
-        let r0 = p.initial_x.hypot(p.initial_y);
-        let bore = p.worn_clearance();
-        if r0 >= bore {
-            let bound = if p.clearance_wear == 0.0 {
-                "clearance"
-            } else {
-                "clearance + clearance_wear"
-            };
-            return Err(ParamError {
-                name: "initial_x",
-                value: p.initial_x,
-                expected: format!(
-                    "an initial position inside the clearance: sqrt(initial_x² + initial_y²) = {r0:e} m must be < {bound} = {bore:e} m"
-                ),
-            });
+    /// The integrator's smallest step is below its largest: `min_step < max_step`.
+    pub fn min_step_below_max_step(&self) -> Result<(), ParamError> {
+        if self.min_step < self.max_step {
+            return Ok(());
         }
-        check("initial_vx", p.initial_vx, -10.0, 10.0, false, "m/s")?;
-        check("initial_vy", p.initial_vy, -10.0, 10.0, false, "m/s")?;
-        check(
-            "contact_stiffness",
-            p.contact_stiffness,
-            1e4,
-            1e14,
-            false,
-            "N/m^n",
-        )?;
-        check(
-            "contact_exponent",
-            p.contact_exponent,
-            1.0,
-            2.0,
-            false,
-            "(dimensionless)",
-        )?;
-        check(
-            "restitution",
-            p.restitution,
-            0.3,
-            1.0,
-            false,
-            "(dimensionless)",
-        )?;
-        check(
-            "min_impact_velocity",
-            p.min_impact_velocity,
-            1e-5,
-            10.0,
-            false,
-            "m/s",
-        )?;
-        check(
-            "friction_coefficient",
-            p.friction_coefficient,
-            0.0,
-            2.0,
-            false,
-            "(dimensionless)",
-        )?;
-        check(
-            "stribeck_ratio",
-            p.stribeck_ratio,
-            1.0,
-            5.0,
-            false,
-            "(dimensionless)",
-        )?;
-        check(
-            "stribeck_velocity",
-            p.stribeck_velocity,
-            1e-4,
-            100.0,
-            false,
-            "m/s",
-        )?;
-        check(
-            "friction_regularization_velocity",
-            p.friction_regularization_velocity,
-            1e-5,
-            1.0,
-            false,
-            "m/s",
-        )?;
-        check(
-            "friction_temperature_coefficient",
-            p.friction_temperature_coefficient,
-            -0.1,
-            0.1,
-            false,
-            "1/K",
-        )?;
-        check("race_inertia", p.race_inertia, 1e-7, 10.0, false, "kg·m²")?;
-        check(
-            "race_viscous_drag",
-            p.race_viscous_drag,
-            0.0,
-            1.0,
-            false,
-            "N·m·s",
-        )?;
-        check(
-            "race_load_drag_coefficient",
-            p.race_load_drag_coefficient,
-            0.0,
-            0.1,
-            false,
-            "(dimensionless)",
-        )?;
-        check(
-            "race_pitch_diameter",
-            p.race_pitch_diameter,
-            1e-3,
-            2.0,
-            false,
-            "m",
-        )?;
-        check(
-            "initial_race_speed",
-            p.initial_race_speed,
-            -1e5,
-            1e5,
-            false,
-            "rad/s",
-        )?;
-        if !p.race_seize_time.is_finite() {
-            return Err(ParamError {
-                name: "race_seize_time",
-                value: p.race_seize_time,
-                expected: "a finite time in s (negative: never)".into(),
-            });
-        }
-        check("tdb_mass", p.tdb_mass, 1e-3, 1e5, false, "kg")?;
-        check(
-            "support_stiffness",
-            p.support_stiffness,
-            1e4,
-            1e10,
-            false,
-            "N/m",
-        )?;
-        check(
-            "support_damping",
-            p.support_damping,
-            0.0,
-            1e7,
-            false,
-            "N·s/m",
-        )?;
-        check(
-            "ambient_temperature",
-            p.ambient_temperature,
-            1.0,
-            2000.0,
-            false,
-            "K",
-        )?;
-        check(
-            "initial_race_temperature",
-            p.initial_race_temperature,
-            1.0,
-            2000.0,
-            false,
-            "K",
-        )?;
-        check(
-            "initial_rotor_temperature",
-            p.initial_rotor_temperature,
-            1.0,
-            2000.0,
-            false,
-            "K",
-        )?;
-        check(
-            "race_heat_capacity",
-            p.race_heat_capacity,
-            0.0,
-            1e7,
-            true,
-            "J/K",
-        )?;
-        check(
-            "rotor_heat_capacity",
-            p.rotor_heat_capacity,
-            0.0,
-            1e7,
-            true,
-            "J/K",
-        )?;
-        check(
-            "heat_partition",
-            p.heat_partition,
-            0.0,
-            1.0,
-            false,
-            "(dimensionless)",
-        )?;
-        check(
-            "race_housing_conductance",
-            p.race_housing_conductance,
-            0.0,
-            1e5,
-            false,
-            "W/K",
-        )?;
-        check(
-            "race_convection_conductance",
-            p.race_convection_conductance,
-            0.0,
-            1e5,
-            false,
-            "W/K",
-        )?;
-        check(
-            "rotor_convection_conductance",
-            p.rotor_convection_conductance,
-            0.0,
-            1e5,
-            false,
-            "W/K",
-        )?;
-        check(
-            "race_expansion_coefficient",
-            p.race_expansion_coefficient,
-            0.0,
-            1e-4,
-            false,
-            "1/K",
-        )?;
-        check(
-            "rotor_expansion_coefficient",
-            p.rotor_expansion_coefficient,
-            0.0,
-            1e-4,
-            false,
-            "1/K",
-        )?;
-        check(
-            "race_wall_thickness",
-            p.race_wall_thickness,
-            0.0,
-            0.5,
-            false,
-            "m",
-        )?;
-        check("rel_tol", p.rel_tol, 1e-12, 1e-2, false, "(dimensionless)")?;
-        check("abs_tol", p.abs_tol, 1e-15, 1e-5, false, "m")?;
-        check("max_step", p.max_step, 1e-7, 0.1, false, "s")?;
-        check("min_step", p.min_step, 1e-16, 1e-6, false, "s")?;
-        if p.min_step >= p.max_step {
-            return Err(ParamError {
-                name: "min_step",
-                value: p.min_step,
-                expected: format!("a value below max_step = {:e} s", p.max_step),
-            });
-        }
-        if p.max_steps == 0 || p.max_steps > i32::MAX as u32 {
-            return Err(ParamError {
-                name: "max_steps",
-                value: p.max_steps as f64,
-                expected: "an integer in [1, 2147483647] (steps)".into(),
-            });
-        }
-        check("truth_window", p.truth_window, 1e-3, 10.0, false, "s")?;
-        check(
-            "truth_duty_threshold",
-            p.truth_duty_threshold,
-            0.0,
-            1.0,
-            true,
-            "(dimensionless)",
-        )?;
-        check(
-            "truth_whirl_turns",
-            p.truth_whirl_turns,
-            0.0,
-            100.0,
-            true,
-            "turns",
-        )?;
-        check(
-            "sensor_noise_std",
-            p.sensor_noise_std,
-            0.0,
-            1e-2,
-            false,
-            "m",
-        )?;
-        check(
-            "sensor_offset_x",
-            p.sensor_offset_x,
-            -5e-3,
-            5e-3,
-            false,
-            "m",
-        )?;
-        check(
-            "sensor_offset_y",
-            p.sensor_offset_y,
-            -5e-3,
-            5e-3,
-            false,
-            "m",
-        )?;
-        check(
-            "sensor_gain_x",
-            p.sensor_gain_x,
-            0.5,
-            2.0,
-            false,
-            "(dimensionless)",
-        )?;
-        check(
-            "sensor_gain_y",
-            p.sensor_gain_y,
-            0.5,
-            2.0,
-            false,
-            "(dimensionless)",
-        )?;
-        check("sensor_runout", p.sensor_runout, 0.0, 1e-3, false, "m")?;
-        check(
-            "sensor_runout_phase",
-            p.sensor_runout_phase,
-            -1e3,
-            1e3,
-            false,
-            "rad",
-        )?;
-        Ok(())
+        Err(ParamError {
+            name: "min_step",
+            value: self.min_step,
+            expected: format!("a value below max_step = {:e} s", self.max_step),
+        })
     }
 
     /// The radial clearance of the worn bore the rotor meets, `clearance + clearance_wear`
@@ -727,105 +387,50 @@ mod tests {
     }
 
     #[test]
-    fn error_names_parameter_value_and_expectation() {
-        let p = PlantParams {
-            clearance: -1.0,
-            ..Default::default()
-        };
-        let e = p.validate().unwrap_err();
-        assert_eq!(e.name, "clearance");
-        assert_eq!(e.value, -1.0);
-        let s = e.to_string();
-        assert!(
-            s.contains("clearance") && s.contains("-1") && s.contains(" m"),
-            "{s}"
-        );
-    }
-
-    #[test]
-    fn nan_is_rejected() {
-        let p = PlantParams {
-            friction_coefficient: f64::NAN,
-            ..Default::default()
-        };
-        assert_eq!(p.validate().unwrap_err().name, "friction_coefficient");
-    }
-
-    #[test]
-    fn initial_position_outside_clearance_is_rejected() {
+    fn initial_position_outside_the_bore_is_rejected_by_name() {
         let p = PlantParams {
             initial_y: -3e-4,
             ..Default::default()
         };
         let e = p.validate().unwrap_err();
-        assert!(e.expected.contains("clearance"), "{e}");
+        assert_eq!(e, p.initial_position_inside_the_bore().unwrap_err());
+        assert_eq!(e.name, "initial_x");
+        let s = e.to_string();
+        assert!(
+            s.contains("initial_x") && s.contains("3e-4 m") && s.contains("clearance = 2.5e-4 m"),
+            "{s}"
+        );
+        // On the worn bore the limit is clearance + clearance_wear, and says so.
+        let worn = PlantParams {
+            clearance_wear: 1e-4,
+            ..p.clone()
+        };
+        worn.validate().unwrap();
+        let beyond = PlantParams {
+            initial_y: -3.5e-4,
+            ..worn
+        };
+        let e = beyond.validate().unwrap_err().to_string();
+        assert!(e.contains("clearance + clearance_wear = 3.5e-4 m"), "{e}");
     }
 
     #[test]
-    fn sensor_and_wear_ranges_are_checked_by_name() {
-        /// Name, setter, values accepted, values refused.
-        type Case = (
-            &'static str,
-            fn(&mut PlantParams, f64),
-            &'static [f64],
-            &'static [f64],
-        );
-        let cases: [Case; 7] = [
-            (
-                "clearance_wear",
-                |p, v| p.clearance_wear = v,
-                &[0.0, 1e-3],
-                &[-1e-9, 1.1e-3],
-            ),
-            (
-                "sensor_offset_x",
-                |p, v| p.sensor_offset_x = v,
-                &[-5e-3, 5e-3],
-                &[-5.1e-3, 5.1e-3],
-            ),
-            (
-                "sensor_offset_y",
-                |p, v| p.sensor_offset_y = v,
-                &[-5e-3, 5e-3],
-                &[-5.1e-3, 5.1e-3],
-            ),
-            (
-                "sensor_gain_x",
-                |p, v| p.sensor_gain_x = v,
-                &[0.5, 2.0],
-                &[0.0, 0.49, 2.01],
-            ),
-            (
-                "sensor_gain_y",
-                |p, v| p.sensor_gain_y = v,
-                &[0.5, 2.0],
-                &[-1.0, 0.49, 2.01],
-            ),
-            (
-                "sensor_runout",
-                |p, v| p.sensor_runout = v,
-                &[0.0, 1e-3],
-                &[-1e-9, 1.1e-3],
-            ),
-            (
-                "sensor_runout_phase",
-                |p, v| p.sensor_runout_phase = v,
-                &[-1e3, 1e3],
-                &[-1.1e3, 1.1e3],
-            ),
-        ];
-        for (name, set, good, bad) in cases {
-            for &v in good {
-                let mut p = PlantParams::default();
-                set(&mut p, v);
-                p.validate().unwrap_or_else(|e| panic!("{name} = {v}: {e}"));
-            }
-            for &v in bad.iter().chain(&[f64::NAN, f64::INFINITY]) {
-                let mut p = PlantParams::default();
-                set(&mut p, v);
-                assert_eq!(p.validate().unwrap_err().name, name, "{name} = {v}");
-            }
+    fn min_step_at_or_above_max_step_is_rejected_by_name() {
+        let p = PlantParams {
+            min_step: 1e-6,
+            max_step: 1e-6,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err();
+        assert_eq!(e, p.min_step_below_max_step().unwrap_err());
+        assert_eq!((e.name, e.value), ("min_step", 1e-6));
+        assert!(e.to_string().contains("below max_step = 1e-6 s"), "{e}");
+        PlantParams {
+            max_step: 1.1e-6,
+            ..p
         }
+        .validate()
+        .unwrap();
     }
 
     #[test]

@@ -86,15 +86,15 @@
     <!-- 24 --><ScalarVariable name="no_touchdown_ratio" valueReference="106" causality="parameter" variability="fixed" description="Mean radius ratio below which the rotor is taken as centred (no touchdown)">
       <Real start="0.5" min="0" max="1" unit="1"/></ScalarVariable>
     <!-- 25 --><ScalarVariable name="contact_ratio" valueReference="107" causality="parameter" variability="fixed" description="Mean radius ratio at and above which the rotor is in permanent contact; between no_touchdown_ratio and this: combined rub and bouncing">
-      <Real start="0.96" min="0" max="2" unit="1"/></ScalarVariable>
+      <Real start="0.96" min="0" max="1.5" unit="1"/></ScalarVariable>
     <!-- 26 --><ScalarVariable name="shortfall_ratio" valueReference="115" causality="parameter" variability="fixed" description="Mean radius shortfall ratio above which a rotor whose mean radius is near the clearance is still taken as bouncing (flights hidden by a soft support)">
-      <Real start="0.01" min="0" max="1" unit="1"/></ScalarVariable>
+      <Real start="0.01" min="1e-4" max="1" unit="1"/></ScalarVariable>
     <!-- 27 --><ScalarVariable name="split_frequency" valueReference="108" causality="parameter" variability="fixed" description="Frequency separating pendulum (below) from full rub (above); 0 derives twice the pendulum frequency">
       <Real start="0" min="0" max="1e6" unit="Hz"/></ScalarVariable>
     <!-- 28 --><ScalarVariable name="amplitude_split" valueReference="109" causality="parameter" variability="fixed" description="Horizontal amplitude ratio separating pendulum (below) from full rub (above)">
       <Real start="0.8660254037844386" min="0" max="2" unit="1"/></ScalarVariable>
     <!-- 29 --><ScalarVariable name="centroid_split" valueReference="110" causality="parameter" variability="fixed" description="Orbit-centre ratio below which the orbit is centred (full rub)">
-      <Real start="0.236" min="0" max="2" unit="1"/></ScalarVariable>
+      <Real start="0.236" min="0" max="1" unit="1"/></ScalarVariable>
     <!-- 30 --><ScalarVariable name="peak_threshold" valueReference="111" causality="parameter" variability="fixed" description="Power ratio over the noise floor a spectral line must exceed; 0 derives ln(N/1e-3)">
       <Real start="0" min="0" max="1e6" unit="1"/></ScalarVariable>
     <!-- 31 --><ScalarVariable name="min_line_amplitude" valueReference="112" causality="parameter" variability="fixed" description="Smallest amplitude of a spectral line that counts; 0 derives 1e-3 clearance">

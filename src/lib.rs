@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 pub mod model_description {
     include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 }
-use model_description::Variables;
+use model_description::{Parameters, Variables};
 
 /// Most grid samples one communication step may push (seconds of work, about 10^4 s of
 /// signal at the default 10 kHz); a longer step is refused with `fmi2Error`.
@@ -60,58 +60,62 @@ pub struct OrbitIdentifier {
 
 /// The detector settings from the FMU parameters: physics-derived defaults for `clearance`
 /// and `sample_rate`, each overridden where its parameter is not 0 (or differs from the
-/// derived value, for the ratios).
-pub fn settings_from(vars: &Variables) -> Result<Settings, String> {
-    let mut s = if vars.pendulum_frequency > 0.0 {
-        Settings::derived_with_pendulum(vars.clearance, vars.sample_rate, vars.pendulum_frequency)
+/// derived value, for the ratios). The export layer keeps every parameter inside its XML
+/// range; what no range can say, [`Settings::validate`] checks.
+pub fn settings_from(p: &Parameters) -> Result<Settings, String> {
+    let mut s = if p.pendulum_frequency > 0.0 {
+        Settings::derived_with_pendulum(p.clearance, p.sample_rate, p.pendulum_frequency)
     } else {
-        Settings::derived(vars.clearance, vars.sample_rate)
+        Settings::derived(p.clearance, p.sample_rate)
     };
-    let positive = |name: &str, v: i32| -> Result<Option<usize>, String> {
-        match v {
-            0 => Ok(None),
-            v if v > 0 => Ok(Some(v as usize)),
-            v => Err(format!(
-                "parameter `{name}` = {v}, expected 0 (derived) or a positive number of samples"
-            )),
-        }
-    };
-    if let Some(w) = positive("window_len", vars.window_len)? {
+    if let Some(w) = given(p.window_len) {
         s = s.with_window_len(w);
     }
-    if let Some(h) = positive("hop", vars.hop)? {
+    if let Some(h) = given(p.hop) {
         s.hop = h;
     }
-    s.taper = Taper::from_code(vars.taper).ok_or_else(|| {
+    s.taper = Taper::from_code(p.taper).ok_or_else(|| {
         format!(
             "parameter `taper` = {}, expected 0 (rectangular) or 1 (Hann)",
-            vars.taper
+            p.taper
         )
     })?;
-    s.no_touchdown_ratio = vars.no_touchdown_ratio;
-    s.contact_ratio = vars.contact_ratio;
-    s.shortfall_ratio = vars.shortfall_ratio;
-    if vars.split_frequency > 0.0 {
-        s.split_frequency = vars.split_frequency;
+    s.no_touchdown_ratio = p.no_touchdown_ratio;
+    s.contact_ratio = p.contact_ratio;
+    s.shortfall_ratio = p.shortfall_ratio;
+    if p.split_frequency > 0.0 {
+        s.split_frequency = p.split_frequency;
     }
-    s.amplitude_split = vars.amplitude_split;
-    s.centroid_split = vars.centroid_split;
-    if vars.peak_threshold > 0.0 {
-        s.peak_threshold = vars.peak_threshold;
+    s.amplitude_split = p.amplitude_split;
+    s.centroid_split = p.centroid_split;
+    if p.peak_threshold > 0.0 {
+        s.peak_threshold = p.peak_threshold;
     }
-    if vars.min_line_amplitude > 0.0 {
-        s.min_line_amplitude = vars.min_line_amplitude;
+    if p.min_line_amplitude > 0.0 {
+        s.min_line_amplitude = p.min_line_amplitude;
     }
-    s.hysteresis = u32::try_from(vars.hysteresis).map_err(|_| {
-        format!(
-            "parameter `hysteresis` = {}, expected at least 1",
-            vars.hysteresis
-        )
-    })?;
-    s.bore_estimation = vars.bore_estimation;
-    s.bore_tolerance = vars.bore_tolerance;
+    // The XML keeps hysteresis ≥ 1.
+    s.hysteresis = u32::try_from(p.hysteresis).unwrap_or(1);
+    s.bore_estimation = p.bore_estimation;
+    s.bore_tolerance = p.bore_tolerance;
     s.validate().map_err(|e| format!("parameter {e}"))?;
     Ok(s)
+}
+
+/// A count of samples where 0 asks for the derived value (the XML keeps counts ≥ 0).
+fn given(count: i32) -> Option<usize> {
+    usize::try_from(count).ok().filter(|&n| n > 0)
+}
+
+/// How samples between communication points are formed, from `input_interpolation`.
+fn interpolation_from(p: &Parameters) -> Result<Interpolation, String> {
+    match p.input_interpolation {
+        0 => Ok(Interpolation::Hold),
+        1 => Ok(Interpolation::Linear),
+        v => Err(format!(
+            "parameter `input_interpolation` = {v}, expected 0 (hold) or 1 (linear)"
+        )),
+    }
 }
 
 fn write_outputs(vars: &mut Variables, d: &Decision, det: &Detector) {
@@ -200,16 +204,9 @@ impl FmuModel for OrbitIdentifier {
     }
 
     fn initialize(vars: &mut Variables, env: &Environment) -> Result<Self, String> {
-        let settings = settings_from(vars)?;
-        let interpolation = match vars.input_interpolation {
-            0 => Interpolation::Hold,
-            1 => Interpolation::Linear,
-            v => {
-                return Err(format!(
-                    "parameter `input_interpolation` = {v}, expected 0 (hold) or 1 (linear)"
-                ));
-            }
-        };
+        let p = vars.parameters();
+        let settings = settings_from(&p)?;
+        let interpolation = interpolation_from(&p)?;
         let sample_rate = settings.sample_rate;
         let detector = Detector::new(settings).map_err(|e| format!("parameter {e}"))?;
         write_outputs(vars, detector.decision(), &detector);
@@ -221,6 +218,20 @@ impl FmuModel for OrbitIdentifier {
             next_sample: 0,
             previous: None,
         })
+    }
+
+    /// A deserialized identifier must run with the settings and the resampling of the
+    /// parameter variables (which the export layer has found inside their ranges): altered
+    /// bytes could otherwise give the detector, say, a shortfall ratio of 0.
+    fn check_restored(&self, vars: &Variables) -> Result<(), String> {
+        let p = vars.parameters();
+        if *self.detector.settings() != settings_from(&p)? {
+            return Err("the detector's settings differ from the parameter variables".into());
+        }
+        if self.sample_rate != p.sample_rate || self.interpolation != interpolation_from(&p)? {
+            return Err("the resampling differs from the parameter variables".into());
+        }
+        Ok(())
     }
 
     fn do_step(
@@ -271,7 +282,7 @@ mod tests {
     fn xml_defaults_are_the_detector_defaults() {
         let vars = Variables::default();
         let derived = Settings::derived(vars.clearance, vars.sample_rate);
-        assert_eq!(settings_from(&vars).unwrap(), derived);
+        assert_eq!(settings_from(&vars.parameters()).unwrap(), derived);
         let fields = serde_json::to_value(&derived).unwrap();
         for name in fields.as_object().unwrap().keys() {
             let v = model_description::MODEL_INFO
@@ -281,19 +292,28 @@ mod tests {
         }
     }
 
+    /// The XML's largest window and hop are the largest window the detector takes.
+    #[test]
+    fn xml_window_limits_are_the_detector_limits() {
+        for name in ["window_len", "hop"] {
+            let v = model_description::MODEL_INFO.by_name(name).unwrap();
+            assert_eq!(v.max, Some(orbit_id::MAX_WINDOW as f64), "{name}");
+        }
+    }
+
     #[test]
     fn overrides_replace_derived_values() {
         let mut vars = Variables::default();
         vars.window_len = 2000;
         vars.pendulum_frequency = 20.0;
         vars.split_frequency = 55.0;
-        let s = settings_from(&vars).unwrap();
+        let s = settings_from(&vars.parameters()).unwrap();
         assert_eq!(s.window_len, 2000);
         assert_eq!(s.hop, 2000 / 6);
         assert_eq!(s.pendulum_frequency, 20.0);
         assert_eq!(s.split_frequency, 55.0);
         vars.hop = 5000;
-        let e = settings_from(&vars).unwrap_err();
+        let e = settings_from(&vars.parameters()).unwrap_err();
         assert!(e.contains("hop"), "{e}");
     }
 }

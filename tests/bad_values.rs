@@ -49,18 +49,10 @@ fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
         // split_frequency (derived: twice the pendulum frequency) below Nyquist.
         ("sample_rate", 10.0, "split_frequency"),
         ("pendulum_frequency", 1e4, "split_frequency"),
-        ("no_touchdown_ratio", 0.0, "no_touchdown_ratio"),
         // contact_ratio above no_touchdown_ratio.
         ("no_touchdown_ratio", 1.0, "contact_ratio"),
         ("contact_ratio", 0.0, "contact_ratio"),
-        ("contact_ratio", 2.0, "contact_ratio"),
         ("split_frequency", 1e6, "split_frequency"),
-        ("amplitude_split", 0.0, "amplitude_split"),
-        ("amplitude_split", 2.0, "amplitude_split"),
-        ("centroid_split", 0.0, "centroid_split"),
-        ("centroid_split", 2.0, "centroid_split"),
-        ("shortfall_ratio", 0.0, "shortfall_ratio"),
-        ("shortfall_ratio", 1.0, "shortfall_ratio"),
         // hop at most the (derived) window.
         ("hop", 1048576.0, "hop"),
     ];
@@ -213,4 +205,50 @@ fn an_enormous_step_without_stop_time_is_refused_not_run() {
         // The model refused: Error, from which Reset leads out.
         assert_eq!(f.reset(), OK);
     }
+}
+
+/// A well-sealed state whose detector settings were altered is refused: the detector must run
+/// with the settings of the parameter variables, and those must be inside their ranges.
+#[test]
+fn a_deserialized_state_with_altered_settings_is_refused() {
+    let marker = 0.9731;
+    let f = instance();
+    assert_eq!(f.initialize(0.0, None, &[(vr::CONTACT_RATIO, marker)]), OK);
+    assert_eq!(f.do_step(0.0, 1e-3), OK);
+    let s = f.get_fmu_state(None).unwrap();
+    let bytes = f.serialize_fmu_state(s).unwrap();
+    let payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
+    let pattern = marker.to_le_bytes();
+    let at: Vec<usize> = payload
+        .windows(8)
+        .enumerate()
+        .filter(|(_, w)| *w == pattern)
+        .map(|(i, _)| i)
+        .collect();
+    assert_eq!(at.len(), 2, "the variable and the detector's settings");
+    let altered = |places: &[usize], x: f64| {
+        let mut p = payload.clone();
+        for i in places {
+            p[*i..*i + 8].copy_from_slice(&x.to_le_bytes());
+        }
+        fmu_export::serial::seal(GUID, &p)
+    };
+    // The detector's copy alone (0.6 keeps every relation of the settings).
+    assert_eq!(f.deserialize_fmu_state(&altered(&at[1..], 0.6)), Err(ERROR));
+    assert_eq!(
+        f.last_message().unwrap(),
+        "fmi2DeSerializeFMUstate: inconsistent FMU state: the detector's settings differ from the parameter variables"
+    );
+    // Both, outside the XML range: refused as fmi2SetReal would refuse it.
+    assert_eq!(f.deserialize_fmu_state(&altered(&at, 1.7)), Err(ERROR));
+    let v = MODEL_INFO.by_name("contact_ratio").unwrap();
+    assert_eq!(
+        f.last_message().unwrap(),
+        format!(
+            "fmi2DeSerializeFMUstate: inconsistent FMU state: {}",
+            checks::refusal(v, 1.7)
+        )
+    );
+    // The untouched bytes still deserialize.
+    assert!(f.deserialize_fmu_state(&bytes).is_ok());
 }

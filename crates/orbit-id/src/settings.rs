@@ -71,8 +71,11 @@ impl Taper {
 /// Everything the detector needs to know; the field names are the FMU parameter names.
 ///
 /// Build it with [`Settings::derived`] and change what you need; [`Settings::validate`] says
-/// which value is out of range. Lengths are in samples, frequencies in Hz, lengths of the
-/// orbit in metres, ratios are relative to the clearance.
+/// which relation between settings is broken. The range of each setting on its own is decided
+/// by the OrbitIdentifier's `modelDescription.xml` (its FMU refuses values outside it when
+/// they are set); the fixed defaults here are its start values, which a test of the
+/// OrbitIdentifier compares. Lengths are in samples, frequencies in Hz, lengths of the orbit in
+/// metres, ratios are relative to the clearance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
     /// Radial clearance `c` of the touchdown bearing, m.
@@ -153,7 +156,8 @@ pub struct Settings {
     pub bore_tolerance: f64,
 }
 
-/// A setting that is out of range: which one, the value that arrived, what was expected.
+/// A setting that breaks a relation with others: which one, the value that arrived, what was
+/// expected.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SettingsError {
     /// The field name (the FMU parameter name).
@@ -184,7 +188,8 @@ pub const MAX_WINDOW: usize = 1 << 20;
 impl Settings {
     /// The physics-derived defaults for a bearing of radial clearance `clearance` (m) sampled
     /// at `sample_rate` (Hz). See each field for its derivation. The result may still fail
-    /// [`validate`](Self::validate) if the inputs themselves are out of range.
+    /// [`validate`](Self::validate) for some pairs (a sample rate too low for the split
+    /// frequency of the clearance, for one).
     pub fn derived(clearance: f64, sample_rate: f64) -> Settings {
         Self::derived_with_pendulum(
             clearance,
@@ -243,143 +248,87 @@ impl Settings {
         self.window_len.next_power_of_two()
     }
 
-    /// Checks every setting; the first one out of range is reported.
+    /// Checks what no range of a single setting can express, each a named check with its
+    /// message: [`window_fits_the_engine`](Self::window_fits_the_engine),
+    /// [`hop_within_the_window`](Self::hop_within_the_window),
+    /// [`contact_ratio_above_no_touchdown_ratio`](Self::contact_ratio_above_no_touchdown_ratio),
+    /// [`split_frequency_below_nyquist`](Self::split_frequency_below_nyquist) and
+    /// [`peak_threshold_above_the_floor`](Self::peak_threshold_above_the_floor). The range of
+    /// each setting on its own is the OrbitIdentifier's `modelDescription.xml`'s, checked where
+    /// the values are set.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        fn err(name: &'static str, value: f64, expected: impl Into<String>) -> SettingsError {
-            SettingsError {
-                name,
-                value,
-                expected: expected.into(),
-            }
+        self.window_fits_the_engine()?;
+        self.hop_within_the_window()?;
+        self.contact_ratio_above_no_touchdown_ratio()?;
+        self.split_frequency_below_nyquist()?;
+        self.peak_threshold_above_the_floor()
+    }
+
+    /// The window is one the analysis engine takes: [`MIN_WINDOW`] to [`MAX_WINDOW`] samples
+    /// (a window parameter of 0 asks for the derived window, which is always inside).
+    pub fn window_fits_the_engine(&self) -> Result<(), SettingsError> {
+        if (MIN_WINDOW..=MAX_WINDOW).contains(&self.window_len) {
+            return Ok(());
         }
-        let pos = |name: &'static str, v: f64, what: &str| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(err(name, v, format!("a finite {what} > 0")))
-            }
-        };
-        pos("clearance", self.clearance, "clearance in m")?;
-        if self.clearance > 1.0 {
-            return Err(err(
-                "clearance",
-                self.clearance,
-                "a clearance in metres ≤ 1 m (was it given in mm or µm?)",
-            ));
+        Err(SettingsError {
+            name: "window_len",
+            value: self.window_len as f64,
+            expected: format!("a window of {MIN_WINDOW} to {MAX_WINDOW} samples"),
+        })
+    }
+
+    /// `1 ≤ hop ≤ window_len`: every sample is analysed.
+    pub fn hop_within_the_window(&self) -> Result<(), SettingsError> {
+        if (1..=self.window_len).contains(&self.hop) {
+            return Ok(());
         }
-        pos("sample_rate", self.sample_rate, "sample rate in Hz")?;
-        pos(
-            "pendulum_frequency",
-            self.pendulum_frequency,
-            "frequency in Hz",
-        )?;
-        if !(MIN_WINDOW..=MAX_WINDOW).contains(&self.window_len) {
-            return Err(err(
-                "window_len",
-                self.window_len as f64,
-                format!("a window of {MIN_WINDOW} to {MAX_WINDOW} samples"),
-            ));
+        Err(SettingsError {
+            name: "hop",
+            value: self.hop as f64,
+            expected: format!("a hop of 1 to window_len = {} samples", self.window_len),
+        })
+    }
+
+    /// `contact_ratio > no_touchdown_ratio`: the band of combined rub and bouncing between
+    /// them is not empty.
+    pub fn contact_ratio_above_no_touchdown_ratio(&self) -> Result<(), SettingsError> {
+        if self.contact_ratio > self.no_touchdown_ratio {
+            return Ok(());
         }
-        if self.hop < 1 || self.hop > self.window_len {
-            return Err(err(
-                "hop",
-                self.hop as f64,
-                format!("a hop of 1 to window_len = {} samples", self.window_len),
-            ));
-        }
-        if !(self.no_touchdown_ratio.is_finite() && self.no_touchdown_ratio > 0.0) {
-            return Err(err(
-                "no_touchdown_ratio",
-                self.no_touchdown_ratio,
-                "a finite ratio > 0",
-            ));
-        }
-        if !(self.contact_ratio.is_finite()
-            && self.contact_ratio > self.no_touchdown_ratio
-            && self.contact_ratio <= 1.5)
-        {
-            return Err(err(
-                "contact_ratio",
-                self.contact_ratio,
-                format!(
-                    "a ratio above no_touchdown_ratio = {} and ≤ 1.5",
-                    self.no_touchdown_ratio
-                ),
-            ));
-        }
-        if !(self.shortfall_ratio.is_finite()
-            && self.shortfall_ratio > 0.0
-            && self.shortfall_ratio < 1.0)
-        {
-            return Err(err(
-                "shortfall_ratio",
-                self.shortfall_ratio,
-                "a ratio between 0 and 1",
-            ));
-        }
+        Err(SettingsError {
+            name: "contact_ratio",
+            value: self.contact_ratio,
+            expected: format!(
+                "a ratio above no_touchdown_ratio = {}",
+                self.no_touchdown_ratio
+            ),
+        })
+    }
+
+    /// `0 < split_frequency < sample_rate / 2`: the split lies inside the spectrum.
+    pub fn split_frequency_below_nyquist(&self) -> Result<(), SettingsError> {
         let nyquist = 0.5 * self.sample_rate;
-        if !(self.split_frequency.is_finite()
-            && self.split_frequency > 0.0
-            && self.split_frequency < nyquist)
-        {
-            return Err(err(
-                "split_frequency",
-                self.split_frequency,
-                format!("a frequency between 0 and the Nyquist frequency {nyquist} Hz"),
-            ));
+        if self.split_frequency > 0.0 && self.split_frequency < nyquist {
+            return Ok(());
         }
-        if !(self.amplitude_split.is_finite()
-            && self.amplitude_split > 0.0
-            && self.amplitude_split < 2.0)
-        {
-            return Err(err(
-                "amplitude_split",
-                self.amplitude_split,
-                "a ratio between 0 and 2",
-            ));
+        Err(SettingsError {
+            name: "split_frequency",
+            value: self.split_frequency,
+            expected: format!("a frequency between 0 and the Nyquist frequency {nyquist} Hz"),
+        })
+    }
+
+    /// `peak_threshold ≥ 1`: a line must stand out of the noise floor, not under it (a
+    /// threshold parameter of 0 asks for the derived one, which is always above).
+    pub fn peak_threshold_above_the_floor(&self) -> Result<(), SettingsError> {
+        if self.peak_threshold >= 1.0 {
+            return Ok(());
         }
-        if !(self.centroid_split.is_finite()
-            && self.centroid_split > 0.0
-            && self.centroid_split < 1.0)
-        {
-            return Err(err(
-                "centroid_split",
-                self.centroid_split,
-                "a ratio between 0 and 1",
-            ));
-        }
-        if !(self.peak_threshold.is_finite() && self.peak_threshold >= 1.0) {
-            return Err(err(
-                "peak_threshold",
-                self.peak_threshold,
-                "a finite power ratio ≥ 1",
-            ));
-        }
-        if !(self.min_line_amplitude.is_finite() && self.min_line_amplitude >= 0.0) {
-            return Err(err(
-                "min_line_amplitude",
-                self.min_line_amplitude,
-                "a finite amplitude in m ≥ 0",
-            ));
-        }
-        if !(self.bore_tolerance.is_finite()
-            && self.bore_tolerance > 0.0
-            && self.bore_tolerance <= 0.9)
-        {
-            return Err(err(
-                "bore_tolerance",
-                self.bore_tolerance,
-                "a ratio above 0 and at most 0.9",
-            ));
-        }
-        if !(1..=1000).contains(&self.hysteresis) {
-            return Err(err(
-                "hysteresis",
-                self.hysteresis as f64,
-                "1 to 1000 consecutive analyses",
-            ));
-        }
-        Ok(())
+        Err(SettingsError {
+            name: "peak_threshold",
+            value: self.peak_threshold,
+            expected: "a power ratio ≥ 1".into(),
+        })
     }
 }
 
@@ -405,35 +354,40 @@ mod tests {
         s.validate().unwrap();
     }
 
+    /// Each relation refuses by name, with the value and what was expected.
     #[test]
-    fn validation_names_the_setting_the_value_and_the_expectation() {
-        let mut s = Settings::derived(0.25e-3, 10e3);
-        s.hop = 0;
-        let e = s.validate().unwrap_err();
-        assert_eq!(e.name, "hop");
-        let text = e.to_string();
-        assert!(
-            text.contains("hop") && text.contains('0') && text.contains("952"),
-            "{text}"
-        );
-
-        let mut s = Settings::derived(0.25e-3, 10e3);
-        s.clearance = f64::NAN;
-        assert_eq!(s.validate().unwrap_err().name, "clearance");
-        let mut s = Settings::derived(0.25, 10e3);
-        s.clearance = 250.0;
-        assert!(s.validate().unwrap_err().expected.contains("mm"));
-        let mut s = Settings::derived(0.25e-3, 10e3);
-        s.contact_ratio = 0.4;
-        assert_eq!(s.validate().unwrap_err().name, "contact_ratio");
-        let mut s = Settings::derived(0.25e-3, 10e3);
-        s.split_frequency = 6000.0;
-        assert_eq!(s.validate().unwrap_err().name, "split_frequency");
-        let mut s = Settings::derived(0.25e-3, 10e3);
-        s.hysteresis = 0;
-        assert_eq!(s.validate().unwrap_err().name, "hysteresis");
-        assert!(Settings::derived(-1.0, 10e3).validate().is_err());
-        assert!(Settings::derived(0.25e-3, 0.0).validate().is_err());
+    fn each_relation_names_the_setting_the_value_and_the_expectation() {
+        type Case = (fn(&mut Settings), &'static str, &'static str);
+        let cases: [Case; 6] = [
+            (|s| s.window_len = 8, "window_len", "16 to 1048576 samples"),
+            (|s| s.hop = 0, "hop", "1 to window_len = 952 samples"),
+            (|s| s.hop = 953, "hop", "1 to window_len = 952 samples"),
+            (
+                |s| s.contact_ratio = 0.5,
+                "contact_ratio",
+                "above no_touchdown_ratio = 0.5",
+            ),
+            (
+                |s| s.split_frequency = 5000.0,
+                "split_frequency",
+                "Nyquist frequency 5000 Hz",
+            ),
+            (|s| s.peak_threshold = 0.5, "peak_threshold", "≥ 1"),
+        ];
+        for (change, name, expected) in cases {
+            let mut s = Settings::derived(0.25e-3, 10e3);
+            change(&mut s);
+            let e = s.validate().unwrap_err();
+            assert_eq!(e.name, name);
+            let text = e.to_string();
+            assert!(
+                text.contains(&format!("`{name}`")) && text.contains(expected),
+                "{text}"
+            );
+        }
+        // A sample rate too low for the split frequency derived from the clearance.
+        let e = Settings::derived(0.25e-3, 100.0).validate().unwrap_err();
+        assert_eq!(e.name, "split_frequency");
     }
 
     #[test]

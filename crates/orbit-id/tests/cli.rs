@@ -162,6 +162,19 @@ fn bad_files_fail_naming_the_line_and_write_nothing() {
         assert!(err.contains(want), "{want}: {err}");
         assert!(!out.exists(), "a partial output was written");
     }
+    // A clearance without its unit, read in metres: refused with a hint, nothing written.
+    let input = d.join("good.csv");
+    std::fs::write(&input, "time,x,y\n0,0,0\n0.1,0,0\n").unwrap();
+    let res = bin()
+        .args(["--clearance", "250", "-o"])
+        .arg(&out)
+        .arg(&input)
+        .output()
+        .unwrap();
+    assert_eq!(res.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert!(err.contains("250 m") && err.contains("mm or µm"), "{err}");
+    assert!(!out.exists());
     let res = bin().arg("--clearance").output().unwrap();
     assert_eq!(res.status.code(), Some(2));
     let res = bin().arg("--help").output().unwrap();

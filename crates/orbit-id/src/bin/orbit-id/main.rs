@@ -163,6 +163,11 @@ fn run(a: &Args) -> Result<(), String> {
     }
 
     let clearance = a.clearance.metres(a.units);
+    if clearance > 1.0 {
+        return Err(format!(
+            "--clearance: {clearance} m, expected a clearance in metres ≤ 1 m (was it given in mm or µm? write the unit, e.g. 0.25mm)"
+        ));
+    }
     let mut settings = Settings::derived(clearance, rate);
     if let Some(w) = a.window {
         settings.window_len = w;

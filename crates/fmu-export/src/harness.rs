@@ -648,9 +648,9 @@ pub mod checks {
         }
     }
 
-    /// What the export layer says when it refuses `value` for `v` (after the name of the call),
-    /// written out from the variable table: the one format of every refused value, whatever
-    /// the FMU.
+    /// What the export layer says when it refuses `value` for `v` (after the name of the call):
+    /// the one format of every refused value, whatever the FMU, written out here from the
+    /// variable table on its own (not by calling the export layer), so that the walk tests it.
     pub fn refusal(v: &VariableInfo, value: f64) -> String {
         let integer = v.var_type == VarType::Integer;
         let shown = |x: f64| {

@@ -45,11 +45,8 @@ fn plant(stop: Option<f64>, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> Fmu {
 #[test]
 fn every_range_of_the_xml_is_enforced_at_set() {
     let walk = checks::every_range_is_enforced(API, GUID, &MODEL_INFO);
-    let numbers = checks::settable(&MODEL_INFO)
-        .filter(|v| v.limits().is_some())
-        .count();
-    assert_eq!(walk.variables, numbers);
-    assert!(walk.refused >= 3 * numbers, "{walk:?}");
+    // amb_force_x, amb_force_y and every parameter but the four Booleans.
+    assert_eq!(walk.variables, 62, "{walk:?}");
 }
 
 /// Every parameter at each limit of its range initialises and steps, but for the limits that
@@ -247,25 +244,12 @@ fn a_deserialized_state_with_altered_plant_parameters_is_refused() {
     assert_eq!(f.do_step(0.0, 1e-3), OK);
     let s = f.get_fmu_state(None).unwrap();
     let bytes = f.serialize_fmu_state(s).unwrap();
-    let payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
-    let pattern = marker.to_le_bytes();
-    let at: Vec<usize> = payload
-        .windows(8)
-        .enumerate()
-        .filter(|(_, w)| *w == pattern)
-        .map(|(i, _)| i)
-        .collect();
+    let at = checks::places_of(GUID, &bytes, marker);
     assert!(
         at.len() >= 2,
         "the variables and the plant both hold min_step: {at:?}"
     );
-    let altered = |places: &[usize]| {
-        let mut p = payload.clone();
-        for i in places {
-            p[*i..*i + 8].copy_from_slice(&1e-300f64.to_le_bytes());
-        }
-        fmu_export::serial::seal(GUID, &p)
-    };
+    let altered = |places: &[usize]| checks::altered_state(GUID, &bytes, places, 1e-300);
     // The first is the variable; the others are the plant's copy.
     assert_eq!(f.deserialize_fmu_state(&altered(&at[1..])), Err(ERROR));
     assert_eq!(

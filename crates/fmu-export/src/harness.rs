@@ -648,6 +648,31 @@ pub mod checks {
         }
     }
 
+    /// Where the 8 bytes of `marker` (an `f64` as the state codec writes it, little-endian)
+    /// sit in the payload of the serialized FMU state `bytes`: the places a test alters.
+    pub fn places_of(guid: &str, bytes: &[u8], marker: f64) -> Vec<usize> {
+        let payload = crate::serial::open(guid, bytes).expect("a state of this FMU");
+        let pattern = marker.to_le_bytes();
+        payload
+            .windows(8)
+            .enumerate()
+            .filter(|(_, w)| *w == pattern)
+            .map(|(i, _)| i)
+            .collect()
+    }
+
+    /// The serialized FMU state `bytes` with the `f64` at each of `places` of its payload
+    /// replaced by `value`, sealed again: a well-formed state whose contents were altered.
+    pub fn altered_state(guid: &str, bytes: &[u8], places: &[usize], value: f64) -> Vec<u8> {
+        let mut payload = crate::serial::open(guid, bytes)
+            .expect("a state of this FMU")
+            .to_vec();
+        for i in places {
+            payload[*i..*i + 8].copy_from_slice(&value.to_le_bytes());
+        }
+        crate::serial::seal(guid, &payload)
+    }
+
     /// What the export layer says when it refuses `value` for `v` (after the name of the call):
     /// the one format of every refused value, whatever the FMU, written out here from the
     /// variable table on its own (not by calling the export layer), so that the walk tests it.

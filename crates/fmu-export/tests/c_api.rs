@@ -308,11 +308,9 @@ fn bad_serialized_states_are_rejected() {
     assert_eq!(f.set_real(&[vr::GAIN], &[37.25]), OK);
     let s = f.get_fmu_state(Some(s)).unwrap();
     let bytes = f.serialize_fmu_state(s).unwrap();
-    let mut payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
-    let gain = 37.25f64.to_le_bytes();
-    let at = payload.windows(8).position(|w| w == gain).unwrap();
-    payload[at..at + 8].copy_from_slice(&1e6f64.to_le_bytes());
-    let altered = fmu_export::serial::seal(GUID, &payload);
+    let at = checks::places_of(GUID, &bytes, 37.25);
+    assert_eq!(at.len(), 1, "the variable gain");
+    let altered = checks::altered_state(GUID, &bytes, &at, 1e6);
     assert_eq!(f.deserialize_fmu_state(&altered), Err(ERROR));
     assert_eq!(
         f.last_message().unwrap(),

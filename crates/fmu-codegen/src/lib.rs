@@ -627,7 +627,7 @@ fn field(o: &mut String, v: &Variable) {
     let unit = v
         .unit
         .as_deref()
-        .map(|u| format!(" [{u}]"))
+        .map(|u| format!(" \\[{u}\\]"))
         .unwrap_or_default();
     let doc = if v.description.is_empty() {
         &v.name

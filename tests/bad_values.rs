@@ -1,15 +1,15 @@
 //! OrbitIdentifier: bad values for every input and parameter, absurd parameters, bad
 //! communication steps and steps past the stop time, through the exported C API. Each is
-//! refused at the right moment — at fmi2Set* when the XML's range or finiteness rules it out,
-//! at fmi2ExitInitializationMode when only the model can tell — with fmi2Error and a message
-//! naming the variable and the value, or handled as documented (non-finite or absurd input
-//! samples are counted in `rejected_samples`). Nothing panics, nothing hangs.
+//! refused at the right moment — at fmi2Set* when it is outside the XML's range (or not
+//! finite), with fmi2Error and the one message of the export layer; at
+//! fmi2ExitInitializationMode when only a relation between parameters rules it out — or
+//! handled as documented (non-finite or absurd input samples are counted in
+//! `rejected_samples`). Nothing panics, nothing hangs.
 
 use std::time::{Duration, Instant};
 
 use fmu_export::harness::Fmu;
-use fmu_export::harness::checks::{self, set, shown};
-use fmu_export::{Causality, VarType, VariableInfo};
+use fmu_export::harness::checks::{self, shown};
 use orbit_identifier::fmi2::API;
 use orbit_identifier::model_description::{GUID, MODEL_INFO, vr};
 
@@ -20,64 +20,40 @@ fn instance() -> Fmu {
     Fmu::instantiate(API, "bad", GUID).expect("instantiates")
 }
 
+/// Every input and parameter of modelDescription.xml: its limits accepted, the next values
+/// outside refused with fmi2Error and the one message format.
 #[test]
-fn non_finite_reals_are_refused_at_set_in_every_settable_state() {
-    let checked = checks::non_finite_reals_are_refused(API, GUID, &MODEL_INFO, 1e-3);
-    let reals = settable().filter(|v| v.var_type == VarType::Real).count();
-    assert_eq!(checked, 3 * reals);
+fn every_range_of_the_xml_is_enforced_at_set() {
+    let walk = checks::every_range_is_enforced(API, GUID, &MODEL_INFO);
+    // x, y and every parameter but the Boolean bore_estimation.
+    assert_eq!(walk.variables, 19, "{walk:?}");
 }
 
+/// Every parameter at each limit of its range initialises and steps, but for the limits that
+/// a relation between the detector's settings rules out with the others at their defaults:
+/// exactly these, each refused naming the setting of the relation.
 #[test]
-fn values_outside_the_xml_range_are_refused_at_set_with_name_and_value() {
-    let checked = checks::out_of_range_values_are_refused(API, GUID, &MODEL_INFO);
-    assert!(checked > 40, "{checked}");
-}
-
-fn settable() -> impl Iterator<Item = &'static VariableInfo> {
-    checks::settable(&MODEL_INFO)
-}
-
-/// Every parameter at each end of its XML range: accepted, or refused at
-/// fmi2ExitInitializationMode with a message naming a parameter; when accepted, a second of
-/// steps runs in bounded time.
-#[test]
-fn every_parameter_at_its_range_limits_initialises_or_is_refused_by_name() {
-    for v in settable().filter(|v| v.causality == Causality::Parameter) {
-        for x in [v.min, v.max].into_iter().flatten() {
-            let f = instance();
-            assert_eq!(f.setup_experiment(None, 0.0, Some(1.0)), OK);
-            assert_eq!(f.enter_initialization_mode(), OK);
-            assert_eq!(set(&f, v, x), OK, "{} = {x} is inside the range", v.name);
-            match f.exit_initialization_mode() {
-                OK => {
-                    let start = Instant::now();
-                    for k in 0..10 {
-                        assert_eq!(
-                            f.do_step(k as f64 * 0.1, 0.1),
-                            OK,
-                            "{} = {x}: {:?}",
-                            v.name,
-                            f.last_message()
-                        );
-                    }
-                    assert!(
-                        start.elapsed() < Duration::from_secs(20),
-                        "{} = {x}: 1 s took {:?}",
-                        v.name,
-                        start.elapsed()
-                    );
-                }
-                ERROR => {
-                    // The message names a parameter (the one set, or a setting derived from
-                    // it) and its value.
-                    let m = f.last_message().unwrap();
-                    let named = settable().any(|p| m.contains(&format!("`{}`", p.name)));
-                    assert!(named && m.contains(" = "), "{} = {x}: {m}", v.name);
-                }
-                s => panic!("{} = {x}: status {s}", v.name),
-            }
-        }
-    }
+fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
+    let refused = checks::parameter_limits_initialise(API, GUID, &MODEL_INFO, 0.1, 10);
+    let got: Vec<(&str, f64, &str)> = refused
+        .iter()
+        .map(|(name, x, m)| {
+            let setting = m.split('`').nth(1).unwrap_or_default();
+            (*name, *x, setting)
+        })
+        .collect();
+    let expected: &[(&str, f64, &str)] = &[
+        // split_frequency (derived: twice the pendulum frequency) below Nyquist.
+        ("sample_rate", 10.0, "split_frequency"),
+        ("pendulum_frequency", 1e4, "split_frequency"),
+        // contact_ratio above no_touchdown_ratio.
+        ("no_touchdown_ratio", 1.0, "contact_ratio"),
+        ("contact_ratio", 0.0, "contact_ratio"),
+        ("split_frequency", 1e6, "split_frequency"),
+        // hop at most the (derived) window.
+        ("hop", 1048576.0, "hop"),
+    ];
+    assert_eq!(got, expected, "{refused:#?}");
 }
 
 #[test]
@@ -226,4 +202,37 @@ fn an_enormous_step_without_stop_time_is_refused_not_run() {
         // The model refused: Error, from which Reset leads out.
         assert_eq!(f.reset(), OK);
     }
+}
+
+/// A well-sealed state whose detector settings were altered is refused: the detector must run
+/// with the settings of the parameter variables, and those must be inside their ranges.
+#[test]
+fn a_deserialized_state_with_altered_settings_is_refused() {
+    let marker = 0.9731;
+    let f = instance();
+    assert_eq!(f.initialize(0.0, None, &[(vr::CONTACT_RATIO, marker)]), OK);
+    assert_eq!(f.do_step(0.0, 1e-3), OK);
+    let s = f.get_fmu_state(None).unwrap();
+    let bytes = f.serialize_fmu_state(s).unwrap();
+    let at = checks::places_of(GUID, &bytes, marker);
+    assert_eq!(at.len(), 2, "the variable and the detector's settings");
+    let altered = |places: &[usize], x: f64| checks::altered_state(GUID, &bytes, places, x);
+    // The detector's copy alone (0.6 keeps every relation of the settings).
+    assert_eq!(f.deserialize_fmu_state(&altered(&at[1..], 0.6)), Err(ERROR));
+    assert_eq!(
+        f.last_message().unwrap(),
+        "fmi2DeSerializeFMUstate: inconsistent FMU state: the detector's settings differ from the parameter variables"
+    );
+    // Both, outside the XML range: refused as fmi2SetReal would refuse it.
+    assert_eq!(f.deserialize_fmu_state(&altered(&at, 1.7)), Err(ERROR));
+    let v = MODEL_INFO.by_name("contact_ratio").unwrap();
+    assert_eq!(
+        f.last_message().unwrap(),
+        format!(
+            "fmi2DeSerializeFMUstate: inconsistent FMU state: {}",
+            checks::refusal(v, 1.7)
+        )
+    );
+    // The untouched bytes still deserialize.
+    assert!(f.deserialize_fmu_state(&bytes).is_ok());
 }

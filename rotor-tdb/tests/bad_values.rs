@@ -1,15 +1,15 @@
 //! RotorTdb: bad values for every input and parameter, absurd parameters, bad communication
 //! steps, steps past the stop time and integrations that cannot proceed, through the exported
-//! C API. Each is refused at the right moment — at fmi2Set* when the XML's range or
-//! finiteness rules it out, at fmi2ExitInitializationMode when only the plant can tell — with
-//! fmi2Error and a message naming the variable and the value; a plant that cannot integrate
-//! returns fmi2Discard with fmi2Terminated true (or fmi2Error), quickly, never hanging.
+//! C API. Each is refused at the right moment — at fmi2Set* when it is outside the XML's range
+//! (or not finite), with fmi2Error and the one message of the export layer; at
+//! fmi2ExitInitializationMode when only a relation between parameters rules it out — and a
+//! plant that cannot integrate returns fmi2Discard with fmi2Terminated true, quickly, never
+//! hanging.
 
 use std::time::{Duration, Instant};
 
 use fmu_export::harness::Fmu;
-use fmu_export::harness::checks::{self, assert_names, set, shown};
-use fmu_export::{Causality, VarType, VariableInfo};
+use fmu_export::harness::checks::{self, shown};
 use rotor_tdb::fmi2::API;
 use rotor_tdb::model_description::{GUID, MODEL_INFO, vr};
 
@@ -19,10 +19,6 @@ const ERROR: i32 = 3;
 
 fn instance() -> Fmu {
     Fmu::instantiate(API, "bad", GUID).expect("instantiates")
-}
-
-fn settable() -> impl Iterator<Item = &'static VariableInfo> {
-    checks::settable(&MODEL_INFO)
 }
 
 fn message(f: &Fmu) -> String {
@@ -44,120 +40,63 @@ fn plant(stop: Option<f64>, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> Fmu {
     f
 }
 
+/// Every input and parameter of modelDescription.xml: its limits accepted, the next values
+/// outside refused with fmi2Error and the one message format.
 #[test]
-fn non_finite_reals_are_refused_at_set_in_every_settable_state() {
-    let checked = checks::non_finite_reals_are_refused(API, GUID, &MODEL_INFO, 1e-4);
-    let reals = settable().filter(|v| v.var_type == VarType::Real).count();
-    assert_eq!(checked, 3 * reals);
+fn every_range_of_the_xml_is_enforced_at_set() {
+    let walk = checks::every_range_is_enforced(API, GUID, &MODEL_INFO);
+    // amb_force_x, amb_force_y and every parameter but the four Booleans.
+    assert_eq!(walk.variables, 62, "{walk:?}");
 }
 
+/// Every parameter at each limit of its range initialises and steps, but for the limits that
+/// a relation between the plant's parameters rules out with the others at their defaults:
+/// exactly these, each refused naming the parameter of the relation.
 #[test]
-fn values_outside_the_xml_range_are_refused_at_set_with_name_and_value() {
-    let checked = checks::out_of_range_values_are_refused(API, GUID, &MODEL_INFO);
-    assert!(checked > 100, "{checked}");
-}
-
-/// Huge, negative and zero values the XML does not rule out (no range, or inside it): either
-/// the plant accepts them (and then steps) or fmi2ExitInitializationMode refuses them naming
-/// the parameter and the value.
-#[test]
-fn values_the_xml_allows_are_accepted_or_refused_by_name_at_initialisation() {
-    let mut refused = 0;
-    for v in settable().filter(|v| v.causality == Causality::Parameter) {
-        let mut tries: Vec<f64> = vec![0.0];
-        tries.extend(v.min);
-        tries.extend(v.max);
-        if v.min.is_none() {
-            tries.extend([-1.0, -1e308]);
-        }
-        if v.max.is_none() {
-            tries.extend([1e308]);
-        }
-        for x in tries {
-            if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
-                continue;
-            }
-            if v.var_type == VarType::Integer && x.abs() > 2e9 {
-                continue;
-            }
-            let f = instance();
-            assert_eq!(f.setup_experiment(None, 0.0, Some(1.0)), OK);
-            assert_eq!(f.enter_initialization_mode(), OK);
-            assert_eq!(set(&f, v, x), OK, "{} = {x}: {}", v.name, message(&f));
-            match f.exit_initialization_mode() {
-                OK => {
-                    // A few short steps must end (any outcome but Fatal), and quickly.
-                    let start = Instant::now();
-                    let mut t = 0.0;
-                    for _ in 0..5 {
-                        match f.do_step(t, 1e-3) {
-                            OK => t += 1e-3,
-                            DISCARD => {
-                                assert_eq!(f.terminated(), Ok(true));
-                                break;
-                            }
-                            ERROR => break,
-                            s => panic!("{} = {x}: step status {s}: {}", v.name, message(&f)),
-                        }
-                    }
-                    assert!(
-                        start.elapsed() < Duration::from_secs(20),
-                        "{} = {x}: {:?}",
-                        v.name,
-                        start.elapsed()
-                    );
-                }
-                ERROR => {
-                    let m = message(&f);
-                    let named = settable().any(|p| m.contains(&format!("`{}`", p.name)));
-                    assert!(named, "{} = {x}: {m}", v.name);
-                    refused += 1;
-                }
-                s => panic!("{} = {x}: status {s}", v.name),
-            }
-        }
-    }
-    assert!(refused > 0);
-}
-
-#[test]
-fn absurd_parameters_are_refused_with_name_and_value() {
-    // Ruled out by the XML range at fmi2SetReal.
-    for (r, name, x) in [
-        (vr::ROTOR_MASS, "rotor_mass", -10.0),
-        (vr::ROTOR_MASS, "rotor_mass", 0.0),
-        (vr::CLEARANCE, "clearance", 0.0),
-        (vr::CLEARANCE, "clearance", -2.5e-4),
-        (vr::ROTOR_POLAR_INERTIA, "rotor_polar_inertia", -0.02),
-        (vr::RACE_INERTIA, "race_inertia", -1.0),
-        (vr::TDB_MASS, "tdb_mass", 0.0),
-        (vr::CONTACT_STIFFNESS, "contact_stiffness", -1.0),
-        (vr::MAX_STEP, "max_step", 0.0),
-        (vr::AMBIENT_TEMPERATURE, "ambient_temperature", -273.15),
-    ] {
-        let f = instance();
-        assert_eq!(f.set_real(&[r], &[x]), ERROR, "{name} = {x}");
-        assert_names(&f, name, &shown(x));
-    }
-    // Allowed by the XML, refused by the plant at fmi2ExitInitializationMode.
-    let c = 2.5e-4;
-    let cases: &[(&[(u32, f64)], &str, &str)] = &[
-        (
-            &[(vr::ROTOR_POLAR_INERTIA, 0.0)],
-            "rotor_polar_inertia",
-            "= 0",
-        ),
-        // (The plant prints 1e308 in full: the name and "invalid" are checked.)
-        (&[(vr::INITIAL_X, 1e308)], "initial_x", "invalid"),
-        (&[(vr::INITIAL_Y, -1.0)], "initial_y", "-1"),
-        (
-            &[(vr::INITIAL_X, 0.9 * c), (vr::INITIAL_Y, -0.9 * c)],
-            "initial_x",
-            "clearance",
-        ),
-        (&[(vr::MIN_STEP, 1e-6), (vr::MAX_STEP, 1e-7)], "step", "1e-"),
+fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
+    let refused = checks::parameter_limits_initialise(API, GUID, &MODEL_INFO, 1e-3, 5);
+    let got: Vec<(&str, f64, &str)> = refused
+        .iter()
+        .map(|(name, x, m)| {
+            let parameter = m.split('`').nth(1).unwrap_or_default();
+            (*name, *x, parameter)
+        })
+        .collect();
+    // The initial position inside the bore, here of the default clearance.
+    let expected: &[(&str, f64, &str)] = &[
+        ("initial_x", -5e-3, "initial_x"),
+        ("initial_x", 5e-3, "initial_x"),
+        ("initial_y", -5e-3, "initial_x"),
+        ("initial_y", 5e-3, "initial_x"),
     ];
-    for (reals, name, value) in cases {
+    assert_eq!(got, expected, "{refused:#?}");
+}
+
+/// Values each inside its range that together break a relation the plant needs: refused at
+/// fmi2ExitInitializationMode naming the parameter and the relation; Reset leads out.
+#[test]
+fn parameters_that_break_a_relation_are_refused_at_initialisation() {
+    const C: f64 = 2.5e-4;
+    /// Values set, the parameter the message names, the relation it states.
+    type Case = (&'static [(u32, f64)], &'static str, &'static str);
+    let cases: &[Case] = &[
+        (
+            &[(vr::INITIAL_X, 0.9 * C), (vr::INITIAL_Y, -0.9 * C)],
+            "initial_x",
+            "inside the clearance",
+        ),
+        (
+            &[(vr::INITIAL_Y, -1.2 * C), (vr::CLEARANCE_WEAR, 0.1 * C)],
+            "initial_x",
+            "clearance + clearance_wear",
+        ),
+        (
+            &[(vr::MIN_STEP, 1e-6), (vr::MAX_STEP, 1e-7)],
+            "min_step",
+            "below max_step",
+        ),
+    ];
+    for (reals, name, relation) in cases {
         let f = instance();
         assert_eq!(f.setup_experiment(None, 0.0, None), OK);
         assert_eq!(f.enter_initialization_mode(), OK);
@@ -166,7 +105,10 @@ fn absurd_parameters_are_refused_with_name_and_value() {
         }
         assert_eq!(f.exit_initialization_mode(), ERROR, "{reals:?} accepted");
         let m = message(&f);
-        assert!(m.contains(name) && m.contains(value), "{name} {value}: {m}");
+        assert!(
+            m.contains(&format!("`{name}`")) && m.contains(relation),
+            "{name} {relation}: {m}"
+        );
         assert_eq!(f.reset(), OK, "Reset leads out of Error");
         assert_eq!(f.initialize(0.0, None, &[]), OK);
     }
@@ -293,8 +235,8 @@ fn an_enormous_step_is_discarded_at_once() {
 
 /// Regression (found by fuzzing DeSerializeFMUstate): a well-sealed state whose plant
 /// parameters were altered (here min_step 1e-300) was accepted, and stepping it then ran for
-/// minutes. The restored plant's parameters are now validated and compared with the
-/// parameter variables.
+/// minutes. The restored plant's parameters must now be those of the parameter variables,
+/// which the export layer checks against their ranges.
 #[test]
 fn a_deserialized_state_with_altered_plant_parameters_is_refused() {
     let marker = 3.21e-13;
@@ -302,28 +244,27 @@ fn a_deserialized_state_with_altered_plant_parameters_is_refused() {
     assert_eq!(f.do_step(0.0, 1e-3), OK);
     let s = f.get_fmu_state(None).unwrap();
     let bytes = f.serialize_fmu_state(s).unwrap();
-    let mut payload = fmu_export::serial::open(GUID, &bytes).unwrap().to_vec();
-    let pattern = marker.to_le_bytes();
-    let at: Vec<usize> = payload
-        .windows(8)
-        .enumerate()
-        .filter(|(_, w)| *w == pattern)
-        .map(|(i, _)| i)
-        .collect();
+    let at = checks::places_of(GUID, &bytes, marker);
     assert!(
         at.len() >= 2,
         "the variables and the plant both hold min_step: {at:?}"
     );
+    let altered = |places: &[usize]| checks::altered_state(GUID, &bytes, places, 1e-300);
     // The first is the variable; the others are the plant's copy.
-    for i in &at[1..] {
-        payload[*i..*i + 8].copy_from_slice(&1e-300f64.to_le_bytes());
-    }
-    let sealed = fmu_export::serial::seal(GUID, &payload);
-    assert_eq!(f.deserialize_fmu_state(&sealed), Err(ERROR));
-    let m = message(&f);
-    assert!(
-        m.contains("inconsistent FMU state") && m.contains("min_step"),
-        "{m}"
+    assert_eq!(f.deserialize_fmu_state(&altered(&at[1..])), Err(ERROR));
+    assert_eq!(
+        message(&f),
+        "fmi2DeSerializeFMUstate: inconsistent FMU state: the plant's parameters differ from the parameter variables"
+    );
+    // Both: the variable is outside its range, refused as fmi2SetReal would refuse it.
+    assert_eq!(f.deserialize_fmu_state(&altered(&at)), Err(ERROR));
+    let v = MODEL_INFO.by_name("min_step").unwrap();
+    assert_eq!(
+        message(&f),
+        format!(
+            "fmi2DeSerializeFMUstate: inconsistent FMU state: {}",
+            checks::refusal(v, 1e-300)
+        )
     );
     // The untouched bytes still deserialize.
     assert!(f.deserialize_fmu_state(&bytes).is_ok());

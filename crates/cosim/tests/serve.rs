@@ -190,7 +190,7 @@ fn bad_lines_and_a_failed_point_give_error_lines_and_the_worker_goes_on() {
     assert_eq!(r[2]["ok"], false);
     let e = r[2]["error"].as_str().unwrap();
     assert!(
-        e.starts_with("setting `friction_coefficient` of RotorTdb: Error; the FMU logged: plant: fmi2SetReal: `friction_coefficient` = -1e0 refused: expected at least 0"),
+        e.starts_with("setting `friction_coefficient` of RotorTdb: Error; the FMU logged: plant: fmi2SetReal: `friction_coefficient` (valueReference 1018) = -1 refused: expected a finite value in [0, 2]"),
         "{e}"
     );
 

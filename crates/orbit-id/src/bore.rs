@@ -412,18 +412,85 @@ pub enum Update {
     None,
 }
 
-/// The persistent estimate: the sector map and the circle fitted through it. All lengths in
+/// The persistent estimate: the sector map and the geometry fitted through it. All lengths in
 /// clearances of the prior, relative to the sensor zero.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// The map is the estimator's memory; the geometry is what [`fit`](Self::fit) makes of it and
+/// the tolerance. A snapshot (serde) therefore carries the map alone and
+/// [`restore`](Self::restore) refits the geometry, with one exception: when the latest refit
+/// found no circle in the map, the geometry of the map before is kept and travels with it.
+#[derive(Debug, Clone, PartialEq)]
 pub struct BoreState {
     sectors: Vec<Sector>,
-    /// The local radius of each sector (see [`BoreState::fit`]), or the radius.
+    geometry: Geometry,
+    /// The latest refit found no circle in the map and kept the geometry it had: the geometry
+    /// is then not the fit of the map and cannot be rebuilt from it.
+    kept: bool,
+}
+
+/// The geometry fitted through the map (see [`BoreState::fit`]), clearances.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Geometry {
+    /// The local radius of each sector, or the radius where the sector is not observed.
     local: Vec<f64>,
+    /// Centre of the circle.
     cu: f64,
     cv: f64,
     radius: f64,
+    /// Fraction of the sectors observed.
     quality: f64,
+    /// The observed sectors cover at least [`VALID_ARC`].
     valid: bool,
+}
+
+/// The prior: the clearance circle about the sensor zero, nothing observed.
+impl Default for Geometry {
+    fn default() -> Self {
+        Geometry {
+            local: vec![1.0; SECTORS],
+            cu: 0.0,
+            cv: 0.0,
+            radius: 1.0,
+            quality: 0.0,
+            valid: false,
+        }
+    }
+}
+
+/// What a snapshot of a [`BoreState`] holds: the map, and the geometry only when it is kept.
+#[derive(Serialize)]
+struct SnapshotRef<'a> {
+    sectors: &'a [Sector],
+    kept: Option<&'a Geometry>,
+}
+
+#[derive(Deserialize)]
+struct Snapshot {
+    sectors: Vec<Sector>,
+    kept: Option<Geometry>,
+}
+
+impl Serialize for BoreState {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        SnapshotRef {
+            sectors: &self.sectors,
+            kept: self.kept.then_some(&self.geometry),
+        }
+        .serialize(serializer)
+    }
+}
+
+/// The geometry of a deserialised state is the kept one or the prior until
+/// [`restore`](BoreState::restore) refits it.
+impl<'de> Deserialize<'de> for BoreState {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let snap = Snapshot::deserialize(deserializer)?;
+        Ok(BoreState {
+            sectors: snap.sectors,
+            kept: snap.kept.is_some(),
+            geometry: snap.kept.unwrap_or_default(),
+        })
+    }
 }
 
 /// The public view of the estimate, in metres.
@@ -445,12 +512,8 @@ impl Default for BoreState {
     fn default() -> Self {
         BoreState {
             sectors: vec![Sector::default(); SECTORS],
-            local: vec![1.0; SECTORS],
-            cu: 0.0,
-            cv: 0.0,
-            radius: 1.0,
-            quality: 0.0,
-            valid: false,
+            geometry: Geometry::default(),
+            kept: false,
         }
     }
 }
@@ -484,21 +547,49 @@ impl BoreState {
     /// Back to the prior, without allocating.
     pub fn reset(&mut self) {
         self.sectors.fill(Sector::default());
-        self.local.fill(1.0);
-        self.cu = 0.0;
-        self.cv = 0.0;
-        self.radius = 1.0;
-        self.quality = 0.0;
-        self.valid = false;
+        let g = &mut self.geometry;
+        g.local.fill(1.0);
+        g.cu = 0.0;
+        g.cv = 0.0;
+        g.radius = 1.0;
+        g.quality = 0.0;
+        g.valid = false;
+        self.kept = false;
     }
 
-    /// Checks a state restored from bytes.
+    /// Checks a state restored from bytes: the map, and the geometry against the tolerance.
     pub fn check(&self, tolerance: f64) -> Result<(), String> {
-        if self.sectors.len() != SECTORS || self.local.len() != SECTORS {
+        self.check_map()?;
+        self.check_geometry(tolerance)
+    }
+
+    /// Completes a state restored from bytes: checks the map, refits the geometry from it
+    /// (the prior while no sector has taken points: every sector that has keeps a weight of
+    /// at least one sample, and every map that took points was fitted), unless the snapshot
+    /// kept it, and checks the geometry. The refit repeats the detector's last fit on the
+    /// same map, so the restored geometry is bit-identical.
+    pub fn restore(&mut self, tolerance: f64, scratch: &BoreScratch) -> Result<(), String> {
+        self.check_map()?;
+        if !self.kept {
+            self.geometry = Geometry::default();
+            if self.sectors.iter().any(|s| s.n > 0.0) {
+                self.fit(tolerance, scratch);
+                if self.kept {
+                    return Err(
+                        "the bore map determines no circle, and no geometry was kept with it"
+                            .into(),
+                    );
+                }
+            }
+        }
+        self.check_geometry(tolerance)
+    }
+
+    fn check_map(&self) -> Result<(), String> {
+        if self.sectors.len() != SECTORS {
             return Err(format!(
-                "bore map of {} sectors and {} local radii, expected {SECTORS}",
-                self.sectors.len(),
-                self.local.len()
+                "bore map of {} sectors, expected {SECTORS}",
+                self.sectors.len()
             ));
         }
         let finite = self.sectors.iter().all(|s| {
@@ -507,15 +598,29 @@ impl BoreState {
                 && s.n >= 0.0
                 && s.m.n >= 0.0
         });
-        if !finite || !self.local.iter().all(|r| r.is_finite() && *r > 0.0) {
+        if !finite {
             return Err("non-finite or negative value in the bore map".into());
+        }
+        Ok(())
+    }
+
+    fn check_geometry(&self, tolerance: f64) -> Result<(), String> {
+        let g = &self.geometry;
+        if g.local.len() != SECTORS {
+            return Err(format!(
+                "bore geometry of {} local radii, expected {SECTORS}",
+                g.local.len()
+            ));
+        }
+        if !g.local.iter().all(|r| r.is_finite() && *r > 0.0) {
+            return Err("non-finite or negative local radius in the bore geometry".into());
         }
         let lo = 1.0 - tolerance;
         let hi = 1.0 + tolerance;
-        if !(self.radius >= lo && self.radius <= hi && self.cu.hypot(self.cv) <= tolerance) {
+        if !(g.radius >= lo && g.radius <= hi && g.cu.hypot(g.cv) <= tolerance) {
             return Err(format!(
                 "bore estimate (centre {}, {}; radius {}) outside the tolerance {tolerance} of the prior",
-                self.cu, self.cv, self.radius
+                g.cu, g.cv, g.radius
             ));
         }
         Ok(())
@@ -524,13 +629,13 @@ impl BoreState {
     /// The centre, clearances.
     #[inline]
     pub fn centre(&self) -> (f64, f64) {
-        (self.cu, self.cv)
+        (self.geometry.cu, self.geometry.cv)
     }
 
     /// The fitted radius, clearances.
     #[inline]
     pub fn radius(&self) -> f64 {
-        self.radius
+        self.geometry.radius
     }
 
     /// The local radius (clearances) of the direction `(du, dv)` from the centre: linear
@@ -543,17 +648,19 @@ impl BoreState {
         let f = pos - fl;
         let k0 = (fl as isize).rem_euclid(SECTORS as isize) as usize;
         let k1 = if k0 + 1 == SECTORS { 0 } else { k0 + 1 };
-        self.local[k0] + f * (self.local[k1] - self.local[k0])
+        let local = &self.geometry.local;
+        local[k0] + f * (local[k1] - local[k0])
     }
 
     /// The estimate in metres for a prior clearance `c0`.
     pub fn estimate(&self, c0: f64) -> BoreEstimate {
+        let g = &self.geometry;
         BoreEstimate {
-            centre_x: self.cu * c0,
-            centre_y: self.cv * c0,
-            radius: self.radius * c0,
-            quality: self.quality,
-            valid: self.valid,
+            centre_x: g.cu * c0,
+            centre_y: g.cv * c0,
+            radius: g.radius * c0,
+            quality: g.quality,
+            valid: g.valid,
         }
     }
 
@@ -578,7 +685,7 @@ impl BoreState {
         if mode == Update::None {
             return false;
         }
-        let (cu, cv) = (self.cu, self.cv);
+        let (cu, cv) = self.centre();
         // Samples nearer the centre than half the smallest plausible radius are levitated or
         // centred; samples beyond the largest plausible radius (plus the noise) are not on a
         // plausible bore either (a whip that drags the housing far out on its support).
@@ -645,7 +752,7 @@ impl BoreState {
                         continue;
                     };
                     let lim = (scratch.rmax[k] - band)
-                        .max(self.local[k] - ENVELOPE_REACH - 3.0 * s)
+                        .max(self.geometry.local[k] - ENVELOPE_REACH - 3.0 * s)
                         .max(0.0);
                     if r2 >= lim * lim {
                         scratch.new[k].add(u, v);
@@ -678,7 +785,9 @@ impl BoreState {
     /// Fits the circle through the sectors' points and the prior, within `tolerance` of the
     /// prior, and the local radius of each sector. Returns how far the geometry moved
     /// (clearances: the largest change of the centre coordinates and the radius, and half the
-    /// largest change of a local radius).
+    /// largest change of a local radius). The new geometry depends on the map, the tolerance
+    /// and the prior alone. When the moments determine no circle (they are noise corrected,
+    /// so not always those of real points) the geometry is kept as it was and 0 returned.
     pub fn fit(&mut self, tolerance: f64, scratch: &BoreScratch) -> f64 {
         let mut data = Moments::default();
         let mut observed = 0usize;
@@ -694,8 +803,10 @@ impl BoreState {
         let mut m = scratch.prior;
         m.merge(&data);
         let Some(free) = m.circle_fit(0.0) else {
+            self.kept = true;
             return 0.0;
         };
+        self.kept = false;
         // An arc tells where it is far better than its curvature: up to RADIUS_ARC_DEG of the
         // circle the radius is the prior's, then it blends into the data's until the points
         // cover half the circle; the centre is then fitted with that radius held (the prior
@@ -713,34 +824,38 @@ impl BoreState {
             f.cu *= tolerance / off;
             f.cv *= tolerance / off;
         }
-        let mut moved = (f.cu - self.cu)
+        let g = &mut self.geometry;
+        let mut moved = (f.cu - g.cu)
             .abs()
-            .max((f.cv - self.cv).abs())
-            .max((f.radius - self.radius).abs());
-        self.cu = f.cu;
-        self.cv = f.cv;
-        self.radius = f.radius;
-        for (loc, sec) in self.local.iter_mut().zip(&self.sectors) {
+            .max((f.cv - g.cv).abs())
+            .max((f.radius - g.radius).abs());
+        g.cu = f.cu;
+        g.cv = f.cv;
+        g.radius = f.radius;
+        for (loc, sec) in g.local.iter_mut().zip(&self.sectors) {
             let r = if sec.observed() && sec.m.n > 0.0 {
                 // RMS distance of the sector's points from the centre, noise taken out; it
                 // follows a non-circular contact curve, but noisy points binned by their own
                 // direction bias it, so it counts in proportion to how clean they are.
-                let r2 = sec.m.mean_square_distance(self.cu, self.cv);
+                let r2 = sec.m.mean_square_distance(g.cu, g.cv);
                 let noise2 = sec.ss / sec.m.n;
                 let clean = 1.0 / (1.0 + noise2 / (LOCAL_NOISE * LOCAL_NOISE));
-                (self.radius + clean * (r2.max(0.0).sqrt() - self.radius)).clamp(lo, hi)
+                (g.radius + clean * (r2.max(0.0).sqrt() - g.radius)).clamp(lo, hi)
             } else {
-                self.radius
+                g.radius
             };
             // Local radii count for half: they follow every visit's noise.
             moved = moved.max(0.5 * (r - *loc).abs());
             *loc = r;
         }
-        self.quality = coverage;
-        self.valid = coverage * core::f64::consts::TAU >= VALID_ARC;
+        g.quality = coverage;
+        g.valid = coverage * core::f64::consts::TAU >= VALID_ARC;
         moved
     }
 }
+
+#[cfg(test)]
+mod snapshot_tests;
 
 #[cfg(test)]
 mod tests {

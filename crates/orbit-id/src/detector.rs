@@ -12,6 +12,9 @@ use crate::bore::{BoreEstimate, BoreScratch, BoreState, Moments, Update};
 use crate::paper::paper_rule;
 use crate::settings::{Settings, SettingsError};
 
+mod snapshot;
+pub use snapshot::SNAPSHOT_FORMAT;
+
 /// Largest displacement magnitude accepted, in clearances: anything larger cannot be a
 /// rotor inside its bearing and is treated like a non-finite sample (counted, ignored).
 pub const MAX_ABS_RATIO: f64 = 1e6;
@@ -262,7 +265,6 @@ impl State {
                 s.hop
             ));
         }
-        self.bore.check(s.bore_tolerance)?;
         Ok(())
     }
 }
@@ -312,8 +314,8 @@ impl Engine {
 /// Streaming orbit-response identifier. See the crate documentation for the method.
 ///
 /// `Clone` is a complete snapshot; serialisation carries the settings and the state, and the
-/// FFT plan and work buffers are rebuilt on deserialisation (the state is checked against
-/// the settings).
+/// FFT plan, the work buffers and the bore geometry are rebuilt on deserialisation (the state
+/// is checked against the settings).
 #[derive(Clone)]
 pub struct Detector {
     settings: Settings,
@@ -328,48 +330,6 @@ impl core::fmt::Debug for Detector {
             .field("decision", &self.state.decision)
             .field("samples", &self.state.samples)
             .finish_non_exhaustive()
-    }
-}
-
-/// Serialisation format version of [`Detector`].
-pub const SNAPSHOT_FORMAT: u32 = 2;
-
-#[derive(Serialize)]
-struct SnapshotRef<'a> {
-    format: u32,
-    settings: &'a Settings,
-    state: &'a State,
-}
-
-#[derive(Deserialize)]
-struct Snapshot {
-    format: u32,
-    settings: Settings,
-    state: State,
-}
-
-impl Serialize for Detector {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        SnapshotRef {
-            format: SNAPSHOT_FORMAT,
-            settings: &self.settings,
-            state: &self.state,
-        }
-        .serialize(serializer)
-    }
-}
-
-impl<'de> Deserialize<'de> for Detector {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let snap = Snapshot::deserialize(deserializer)?;
-        if snap.format != SNAPSHOT_FORMAT {
-            return Err(D::Error::custom(format!(
-                "detector snapshot format {} is not supported, expected {SNAPSHOT_FORMAT}",
-                snap.format
-            )));
-        }
-        Detector::from_parts(snap.settings, snap.state).map_err(D::Error::custom)
     }
 }
 
@@ -388,13 +348,15 @@ impl Detector {
         })
     }
 
-    /// Rebuilds a detector from settings and a state taken from another detector.
-    pub fn from_parts(settings: Settings, state: State) -> Result<Detector, String> {
+    /// Rebuilds a detector from settings and a state taken from another detector: checks the
+    /// state against the settings, rebuilds the engine and the bore geometry.
+    pub fn from_parts(settings: Settings, mut state: State) -> Result<Detector, String> {
         settings.validate().map_err(|e| e.to_string())?;
+        let engine = Engine::new(&settings);
         state
             .check(&settings)
+            .and_then(|()| state.bore.restore(settings.bore_tolerance, &engine.bore))
             .map_err(|e| format!("detector state does not fit its settings: {e}"))?;
-        let engine = Engine::new(&settings);
         let mut det = Detector {
             settings,
             state,

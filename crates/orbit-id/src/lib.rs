@@ -140,7 +140,9 @@
 //!
 //! `Clone` is a complete snapshot; serialisation (serde) carries the settings and the state and
 //! rebuilds the FFT plan and work buffers when deserialised (a pending FFT is recomputed from
-//! the unchanged window, so a restored detector continues bit-identically).
+//! the unchanged window, and the bore geometry is refitted from the contact-point map it was
+//! fitted to, so a restored detector continues bit-identically). A snapshot of another format
+//! ([`SNAPSHOT_FORMAT`]) is refused by its number.
 #![forbid(unsafe_code)]
 
 pub mod bore;

@@ -1,35 +1,46 @@
-//! The streaming detector: ring buffer, running sums, one FFT per hop, cues, decision,
-//! debounce.
-
-use std::sync::Arc;
+//! The streaming detector: a ring buffer of the window with O(1) running sums per sample, and
+//! one analysis every hop, split over two pushes (see [`Detector::push`]). The method is
+//! described in `docs/model.md`, section "The identifier", and in the crate documentation.
+//!
+//! An analysis runs in stages, each its own module:
+//!
+//! 1. [`spectra`]: the window, mean removed and tapered, into one FFT of `z = x + i·y` (the
+//!    first push); then (the next push) the power spectra of `z` and of `x`, the noise floor
+//!    ([`noise`]), the dominant lines with their tests and the runout line.
+//! 2. [`blocks`] and [`geometry`]: the hop's samples become a block of the window; the window's
+//!    texture; what the new samples teach the [`bore`](crate::bore) estimator; the blocks'
+//!    sums against the refitted geometry.
+//! 3. [`cues`]: every cue the classification reads, against the bore and noise corrected.
+//! 4. [`classify`](mod@classify): the class, its confidence and the full-rub score from the
+//!    cues and the settings alone, and the paper's rule on the same window.
+//! 5. [`debounce`]: the class reported.
 
 use orbit_class::OrbitClass;
-use rustfft::num_complex::Complex64;
-use rustfft::{Fft, FftPlanner};
 use serde::{Deserialize, Serialize};
 
-use crate::bore::{BoreEstimate, BoreScratch, BoreState, Moments, Update};
-use crate::paper::paper_rule;
+use crate::bore::{BoreEstimate, BoreScratch, BoreState};
 use crate::settings::{Settings, SettingsError};
 
+mod blocks;
+mod classify;
+mod cues;
+mod debounce;
+mod geometry;
+mod noise;
 mod snapshot;
+mod spectra;
+
+use blocks::Blocks;
+use classify::{Verdict, classify, paper_class};
+use cues::Cues;
+use debounce::Debounce;
+use geometry::{RESCAN_MOVE, learning_mode, texture, window_circle};
 pub use snapshot::SNAPSHOT_FORMAT;
+use spectra::{SensorErrors, Spectra, SpectralCues};
 
 /// Largest displacement magnitude accepted, in clearances: anything larger cannot be a
 /// rotor inside its bearing and is treated like a non-finite sample (counted, ignored).
 pub const MAX_ABS_RATIO: f64 = 1e6;
-
-/// Width of the soft transition of the mean-radius test used for the confidence, 1.
-const RADIUS_MARGIN_WIDTH: f64 = 0.02;
-/// Width of the soft transitions of the amplitude and centre votes, 1.
-const SHAPE_VOTE_WIDTH: f64 = 0.1;
-/// Gain of the frequency votes per octave away from `split_frequency`.
-const FREQ_VOTE_GAIN: f64 = 1.5;
-/// Vote of a significant but planar (non-directional) line: no whirl, so not a full rub.
-const PLANAR_VOTE: f64 = -0.9;
-/// Directionality `|P₊ − P₋|/(P₊ + P₋)` above which a line of `x + i·y` is a whirl (the
-/// forward and backward powers differ by more than a factor 2).
-const DIRECTIONAL: f64 = 1.0 / 3.0;
 
 /// The latest result of the detector.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -119,58 +130,6 @@ struct Sums {
     yy: f64,
 }
 
-/// One hop of samples as the analyses see it: where it lies in the ring, its moments
-/// (geometry free), and its sums against the bore geometry (recomputed when the geometry
-/// moves).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-struct Block {
-    /// Ring index of the oldest sample.
-    start: usize,
-    len: usize,
-    /// Moments of the samples in clearances of the prior, about the sensor zero.
-    moments: Moments,
-    /// Σ r/R_local about the estimated centre, and Σ (r/R_local)².
-    ratio: f64,
-    ratio2: f64,
-    /// Σ max(0, 1 − r/R_local).
-    short: f64,
-    /// Number of samples with r/R_local within the envelope band of 1.
-    at_envelope: f64,
-    /// Σ r about the sensor zero, in clearances of the prior (the paper's rule).
-    r0: f64,
-}
-/// Debounce state.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-struct Debounce {
-    candidate: OrbitClass,
-    streak: u32,
-}
-
-impl Debounce {
-    /// One analysis with class `raw` while `class` is reported: returns the class to report.
-    /// A new class must win `k` consecutive analyses; a win of the reported class clears the
-    /// streak.
-    fn update(&mut self, class: OrbitClass, raw: OrbitClass, k: u32) -> OrbitClass {
-        if raw == class {
-            self.candidate = raw;
-            self.streak = 0;
-            return class;
-        }
-        if raw == self.candidate {
-            self.streak += 1;
-        } else {
-            self.candidate = raw;
-            self.streak = 1;
-        }
-        if self.streak >= k {
-            self.streak = 0;
-            raw
-        } else {
-            class
-        }
-    }
-}
-
 /// The mutable state of a detector: everything that changes with the samples. Together
 /// with the [`Settings`] it is the complete snapshot that serialisation carries.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -193,12 +152,8 @@ pub struct State {
     /// accumulates beyond one window.
     fresh: Sums,
     fresh_count: usize,
-    /// Samples accepted since the last analysis closed its block.
-    open: usize,
-    /// Ring of blocks covering (at most) the window, oldest at `block_head`.
-    blocks: Vec<Block>,
-    block_head: usize,
-    block_count: usize,
+    /// The window as blocks of hops, and the samples not yet in one.
+    blocks: Blocks,
     /// The bore-geometry estimate.
     bore: BoreState,
     debounce: Debounce,
@@ -219,10 +174,7 @@ impl State {
             sums: Sums::default(),
             fresh: Sums::default(),
             fresh_count: 0,
-            open: 0,
-            blocks: vec![Block::default(); block_capacity(len, hop)],
-            block_head: 0,
-            block_count: 0,
+            blocks: Blocks::new(len, hop),
             bore: BoreState::default(),
             debounce: Debounce::default(),
             decision: Decision::default(),
@@ -231,6 +183,8 @@ impl State {
         }
     }
 
+    /// Checks a state restored from bytes against the settings (the bore estimate is checked
+    /// as it is restored, see [`BoreState::restore`]).
     fn check(&self, s: &Settings) -> Result<(), String> {
         let l = s.window_len;
         if self.xs.len() != l || self.ys.len() != l {
@@ -249,63 +203,22 @@ impl State {
         if self.xs.iter().chain(&self.ys).any(|v| !v.is_finite()) {
             return Err("non-finite sample in the window".into());
         }
-        let cap = block_capacity(l, s.hop);
-        if self.blocks.len() != cap
-            || self.block_head >= cap
-            || self.block_count > cap
-            || self.open > l
-            || self.blocks.iter().any(|b| b.start >= l || b.len > l)
-        {
-            return Err(format!(
-                "block ring of {} blocks (head {}, count {}, open {}), expected {cap} blocks for window_len = {l} and hop = {}",
-                self.blocks.len(),
-                self.block_head,
-                self.block_count,
-                self.open,
-                s.hop
-            ));
-        }
-        Ok(())
+        self.blocks.check(l, s.hop)
     }
 }
 
-/// Blocks the ring must hold: a window's worth of hops, plus the one being added.
-fn block_capacity(window_len: usize, hop: usize) -> usize {
-    window_len.div_ceil(hop.max(1)) + 2
-}
-
-/// Everything derived from the settings: FFT plan, taper, work buffers. Not serialised.
+/// Everything derived from the settings: the FFT plan, the taper and the work buffers of the
+/// spectra and of the bore estimator. Not serialised.
 #[derive(Clone)]
 struct Engine {
-    fft: Arc<dyn Fft<f64>>,
-    taper: Vec<f64>,
-    taper_sum: f64,
-    taper_sq_sum: f64,
-    buf: Vec<Complex64>,
-    scratch: Vec<Complex64>,
-    pz: Vec<f64>,
-    px: Vec<f64>,
+    spectra: Spectra,
     bore: BoreScratch,
 }
 
 impl Engine {
     fn new(s: &Settings) -> Engine {
-        let l = s.window_len;
-        let n = s.fft_len();
-        let fft = FftPlanner::<f64>::new().plan_fft_forward(n);
-        let taper: Vec<f64> = (0..l).map(|i| s.taper.weight(i, l)).collect();
-        let taper_sum = taper.iter().sum();
-        let taper_sq_sum = taper.iter().map(|w| w * w).sum();
-        let scratch = vec![Complex64::new(0.0, 0.0); fft.get_inplace_scratch_len()];
         Engine {
-            fft,
-            taper,
-            taper_sum,
-            taper_sq_sum,
-            buf: vec![Complex64::new(0.0, 0.0); n],
-            scratch,
-            pz: vec![0.0; n],
-            px: vec![0.0; n / 2 + 1],
+            spectra: Spectra::new(s),
             bore: BoreScratch::default(),
         }
     }
@@ -414,10 +327,7 @@ impl Detector {
         st.sums = Sums::default();
         st.fresh = Sums::default();
         st.fresh_count = 0;
-        st.open = 0;
-        st.blocks.fill(Block::default());
-        st.block_head = 0;
-        st.block_count = 0;
+        st.blocks.reset();
         st.bore.reset();
         st.debounce = Debounce::default();
         st.decision = Decision::default();
@@ -478,7 +388,7 @@ impl Detector {
             st.fresh = Sums::default();
             st.fresh_count = 0;
         }
-        st.open += 1;
+        st.blocks.add_sample();
         st.head = if h + 1 == l { 0 } else { h + 1 };
         st.samples += 1;
         st.since += 1;
@@ -508,753 +418,126 @@ impl Detector {
         }
     }
 
-    /// First half of an analysis: the window, mean removed and tapered, into the FFT.
+    /// First half of an analysis: the window into the FFT.
     fn start_analysis(&mut self) {
-        let s = &self.settings;
         let st = &self.state;
-        let en = &mut self.engine;
-        let l = s.window_len;
-        let lf = l as f64;
-        // Copy the window, oldest first, mean removed and tapered, zero padded.
-        let acc = st.sums;
-        let mx = acc.x / lf;
-        let my = acc.y / lf;
-        let h = st.head;
-        let older = l - h;
-        copy_tapered(
-            &st.xs[h..],
-            &st.ys[h..],
-            &en.taper[..older],
-            &mut en.buf[..older],
-            mx,
-            my,
-        );
-        copy_tapered(
-            &st.xs[..h],
-            &st.ys[..h],
-            &en.taper[older..],
-            &mut en.buf[older..l],
-            mx,
-            my,
-        );
-        en.buf[l..].fill(Complex64::new(0.0, 0.0));
-
-        en.fft.process_with_scratch(&mut en.buf, &mut en.scratch);
+        let lf = self.settings.window_len as f64;
+        let (mx, my) = (st.sums.x / lf, st.sums.y / lf);
+        self.engine
+            .spectra
+            .transform(&st.xs, &st.ys, st.head, mx, my);
     }
 
-    /// Second half of an analysis: spectra and noise floor, the new block and the bore
-    /// geometry, the window cues, the decision, the debounce.
+    /// Second half of an analysis: the stages of the module documentation in turn.
     fn finish_analysis(&mut self) {
-        let spec = self.spectral_cues();
-        let s = &self.settings;
-        let c = s.clearance;
-        // Noise per axis in clearances of the prior.
-        let sn = spec.sigma2.sqrt() / c;
-        // Runout in clearances; a line larger than RUNOUT_MAX is the orbit, not runout.
-        let runout = Some(spec.runout / c)
-            .filter(|a| (RUNOUT_MIN..=RUNOUT_MAX).contains(a))
-            .unwrap_or(0.0);
+        let spec = self.engine.spectra.analyse(&self.settings);
+        let errors = SensorErrors::new(&spec, self.settings.clearance);
         // Under heavy noise the texture cannot tell a rotor hopping at the bottom from one
         // swinging there; a coherent line (the swing, or a whirl) must then confirm contact.
-        let coherent = spec.x_line || spec.whirl;
-        let texture = self.close_blocks(sn, runout, coherent);
-        let win = self.window_cues(&spec, sn, runout, texture);
+        let texture = self.update_geometry(errors, spec.coherent());
         let s = &self.settings;
-        let (raw, conf, score) = classify(&win, &spec, s);
-        let paper = paper_rule(win.paper_ratio, spec.fx, s);
-
-        let st = &mut self.state;
-        let d = &mut st.decision;
-        let db = &mut st.debounce;
-        d.ready = true;
-        // The first analysis sets the class: there is no established class to protect yet.
-        d.class = if d.analyses == 0 {
-            raw
-        } else {
-            db.update(d.class, raw, s.hysteresis)
-        };
-        d.raw_class = raw;
-        d.paper_class = paper;
-        d.mean_radius_ratio = win.rho;
-        d.dominant_frequency = if spec.x_line { spec.fx } else { 0.0 };
-        d.whirl_frequency = if spec.whirl { spec.fz } else { 0.0 };
-        d.horizontal_amplitude_ratio = win.amp;
-        d.centroid_ratio = win.centroid;
-        d.shortfall_ratio = win.shortfall;
-        d.noise_std = spec.sigma2.sqrt();
-        d.full_rub_score = score;
-        d.texture = win.texture;
-        d.envelope_share = win.envelope_share;
-        d.runout = runout * c;
-        d.bore = st.bore.estimate(c);
-        d.confidence = if raw == d.class { conf } else { 1.0 - conf }.clamp(0.0, 1.0);
-        d.analyses += 1;
+        let cues = Cues::measure(&self.state, s, &spec, errors, texture);
+        let verdict = classify(&cues, s);
+        let paper = paper_class(&cues, s);
+        self.report(&verdict, paper, &cues, &spec, errors);
     }
 
-    /// Power spectra of `z = x + i·y` and `x` from the FFT buffer, the noise floor, and the
-    /// dominant lines with their tests.
-    fn spectral_cues(&mut self) -> Spectral {
-        let s = &self.settings;
-        let en = &mut self.engine;
-        let l = s.window_len;
-        let n = en.buf.len();
-
-        // Bins inside the main lobe of DC (±2 resolution cells of the window) are not used.
-        let kmin = ((2 * n).div_ceil(l)).clamp(1, n / 2 - 1);
-        let half = n / 2;
-        // Power spectra of z and x, and their peaks, in one pass over k and N − k.
-        let (mut kx, mut bx) = (kmin, f64::NEG_INFINITY);
-        let (mut kz, mut bz) = (kmin, f64::NEG_INFINITY);
-        en.pz[0] = en.buf[0].norm_sqr();
-        en.px[0] = en.buf[0].re * en.buf[0].re;
-        for k in 1..=half {
-            let a = en.buf[k];
-            let b = en.buf[n - k];
-            let (pa, pb) = (a.norm_sqr(), b.norm_sqr());
-            en.pz[k] = pa;
-            en.pz[n - k] = pb;
-            let p = 0.25 * (a + b.conj()).norm_sqr();
-            en.px[k] = p;
-            if k >= kmin {
-                if k < half && p > bx {
-                    bx = p;
-                    kx = k;
-                }
-                if pa > bz {
-                    bz = pa;
-                    kz = k;
-                }
-                if pb > bz {
-                    bz = pb;
-                    kz = n - k;
-                }
-            }
-        }
-        let floor_z = noise_floor(&en.pz[kmin..=n - kmin]);
-        let floor_x = 0.5 * floor_z;
-        let sigma2 = floor_z / (2.0 * en.taper_sq_sum);
-        let df = s.sample_rate / n as f64;
-        let threshold = s.peak_threshold;
-        let min_amp = s.min_line_amplitude;
-
-        // Dominant line of x.
-        let px_peak = en.px[kx];
-        let fx = (kx as f64 + parabolic(en.px[kx - 1], px_peak, en.px[kx + 1])) * df;
-        let x_line =
-            px_peak > threshold * floor_x && 2.0 * px_peak.sqrt() / en.taper_sum >= min_amp;
-
-        // Dominant line of the full spectrum of z = x + i·y, either sign.
-        let pz_peak = en.pz[kz];
-        let z_line = pz_peak > threshold * floor_z && pz_peak.sqrt() / en.taper_sum >= min_amp;
-        let around = |k: usize| en.pz[k - 1] + en.pz[k] + en.pz[(k + 1) % n];
-        let p_here = around(kz);
-        let p_mirror = around(n - kz);
-        let direction = if p_here + p_mirror > 0.0 {
-            (p_here - p_mirror) / (p_here + p_mirror)
-        } else {
-            0.0
-        };
-        let kz_signed = if kz <= n / 2 {
-            kz as f64
-        } else {
-            kz as f64 - n as f64
-        };
-        let fz = (kz_signed + parabolic(en.pz[kz - 1], pz_peak, en.pz[(kz + 1) % n])) * df;
-        let whirl = z_line && direction.abs() > DIRECTIONAL;
-
-        // Runout: a small forward line above the split frequency (the sensor target's runout
-        // turns with the rotor: a circle at +Ω in the full spectrum, nothing at −Ω). Its
-        // power is what the forward bins hold beyond their mirrors.
-        let ksplit = ((s.split_frequency / df).ceil() as usize).clamp(kmin + 1, half - 1);
-        let (mut kr, mut br) = (0, 0.0);
-        for k in ksplit..half {
-            let excess = en.pz[k] - en.pz[n - k];
-            if excess > br {
-                br = excess;
-                kr = k;
-            }
-        }
-        // Amplitude from the power of the main lobe (±2 bins) beyond its mirror: a line
-        // a·e^{iωt} puts N·a²·Σw² into the spectrum (Parseval), nearly all in its main lobe.
-        let runout = if kr > RUNOUT_SPREAD_BINS
-            && kr + RUNOUT_SPREAD_BINS < half
-            && en.pz[kr] > threshold * floor_z
-        {
-            let excess = |lo: usize, hi: usize| {
-                (lo..=hi)
-                    .map(|j| en.pz[j] - en.pz[n - j])
-                    .sum::<f64>()
-                    .max(0.0)
-            };
-            let lobe = excess(kr - 2, kr + 2);
-            let wide = excess(kr - RUNOUT_SPREAD_BINS, kr + RUNOUT_SPREAD_BINS);
-            // A runout line is sharp (a rotating vector of constant amplitude); the forward
-            // share of a bouncing rotor's motion is spread over many bins.
-            if lobe >= RUNOUT_CONCENTRATION * wide {
-                (lobe / (n as f64 * en.taper_sq_sum)).sqrt()
-            } else {
-                0.0
-            }
-        } else {
-            0.0
-        };
-        Spectral {
-            sigma2,
-            fx,
-            x_line,
-            fz,
-            z_line,
-            whirl,
-            runout,
-        }
-    }
-
-    /// Closes the block of the samples taken since the last analysis (split into hops at the
-    /// first analysis), evicts the blocks that left the window, feeds the new samples to the
-    /// bore estimator and refits it, and brings the blocks' geometry sums up to date: the new
-    /// blocks always, all of them when the geometry moved.
-    fn close_blocks(&mut self, sn: f64, runout: f64, coherent: bool) -> f64 {
+    /// The geometry stage: closes the block of the samples taken since the last analysis and
+    /// evicts the blocks that left the window, measures the window's texture, feeds the new
+    /// samples to the bore estimator and refits it, and brings the blocks' sums against the
+    /// geometry up to date: the new blocks always, all of them when the geometry moved.
+    /// Returns the texture, clearances.
+    fn update_geometry(&mut self, errors: SensorErrors, coherent: bool) -> f64 {
         let s = &self.settings;
         let st = &mut self.state;
-        let l = s.window_len;
-        let hop = s.hop;
         let inv_c = 1.0 / s.clearance;
-        let cap = st.blocks.len();
-        // The newest `open` samples end just before `head`; split them into hops, the oldest
-        // chunk taking the remainder.
-        let mut remaining = st.open;
-        let mut start = (st.head + l - remaining) % l;
-        let mut len = match remaining % hop {
-            0 => hop.min(remaining),
-            r => r,
-        };
-        let mut new_blocks = 0;
-        while remaining > 0 {
-            let slot = (st.block_head + st.block_count) % cap;
-            let (moments, r0) = block_sums(&st.xs, &st.ys, start, len, inv_c);
-            st.blocks[slot] = Block {
-                start,
-                len,
-                moments,
-                r0,
-                ..Block::default()
-            };
-            if st.block_count < cap {
-                st.block_count += 1;
-            } else {
-                st.block_head = (st.block_head + 1) % cap;
-            }
-            new_blocks += 1;
-            remaining -= len;
-            start = (start + len) % l;
-            len = hop.min(remaining);
-        }
-        st.open = 0;
-        // Keep at most a window of samples.
-        let mut total: usize = (0..st.block_count)
-            .map(|i| st.blocks[(st.block_head + i) % cap].len)
-            .sum();
-        while total > l && st.block_count > 1 {
-            total -= st.blocks[st.block_head].len;
-            st.block_head = (st.block_head + 1) % cap;
-            st.block_count -= 1;
-            new_blocks = new_blocks.min(st.block_count);
-        }
-
-        // The window's own circle and its texture (clearances), the runout's share of the
-        // radial variance (a²/2) taken out.
-        let mut wm = Moments::default();
-        for i in 0..st.block_count {
-            wm.merge(&st.blocks[(st.block_head + i) % cap].moments);
-        }
-        // Two circles: the free fit (a long arc tells its radius) and the fit with the bore's
-        // radius held (a short arc does not; a free fit would curl round a cloud of points).
-        // The texture is the smaller residual of the two, a free circle counting only when it
-        // is a plausible bore.
-        let s2 = sn * sn;
-        let tol = s.bore_tolerance;
-        let free = wm.circle_fit(s2).filter(|f| {
-            (f.radius - 1.0).abs() <= tol + 2.0 * sn && f.cu.hypot(f.cv) <= tol + 2.0 * sn
-        });
-        let (cu, cv) = st.bore.centre();
-        let held = wm.circle_fit_with_radius(s2, st.bore.radius(), cu, cv);
-        let residual = |f: &crate::bore::CircleFit| f.texture * f.radius;
-        let fit = match (free, held) {
-            (Some(a), Some(b)) => Some(if residual(&a) <= residual(&b) { a } else { b }),
-            (a, b) => a.or(b),
-        };
-        let texture = fit.map_or(0.0, |f| {
-            let t = residual(&f);
-            (t * t - 0.5 * runout * runout).max(0.0).sqrt()
-        });
-
-        // The new blocks against the current geometry, and the texture against the map: the
-        // spread of r/R_local (noise and runout taken out), which follows a contact curve the
-        // circle cannot (an ellipse from unequal gains).
-        let band = envelope_band(sn);
-        let update = |st: &mut State, from: usize| {
-            for i in from..st.block_count {
-                let k = (st.block_head + i) % cap;
-                let b = st.blocks[k];
-                let g = block_geometry(&st.xs, &st.ys, b.start, b.len, inv_c, &st.bore, band);
-                let blk = &mut st.blocks[k];
-                blk.ratio = g.ratio;
-                blk.ratio2 = g.ratio2;
-                blk.short = g.short;
-                blk.at_envelope = g.at_envelope;
-            }
-        };
+        let new_blocks = st.blocks.close(&st.xs, &st.ys, st.head, s.hop, inv_c);
+        let older = st.blocks.count() - new_blocks;
+        let wm = st.blocks.moments();
+        let fit = window_circle(&wm, errors.noise, s.bore_tolerance, &st.bore);
         // The spread against the map from the older blocks (measured against the current or a
         // recent geometry); the new ones are measured once, after the fit.
-        let (mut n, mut t1, mut t2) = (0.0, 0.0, 0.0);
-        for i in 0..st.block_count - new_blocks {
-            let b = &st.blocks[(st.block_head + i) % cap];
-            n += b.len as f64;
-            t1 += b.ratio;
-            t2 += b.ratio2;
-        }
-        let radius = st.bore.radius();
-        let (sb, ab) = (sn / radius, runout / radius);
-        let texture = if n > 0.0 {
-            let var_t = t2 / n - (t1 / n) * (t1 / n) - sb * sb - 0.5 * ab * ab;
-            texture.min(var_t.max(0.0).sqrt() * radius)
-        } else {
-            texture
-        };
-
-        // The bore geometry.
+        let texture = texture(
+            fit.as_ref(),
+            st.blocks.ratio_sums(older),
+            errors,
+            st.bore.radius(),
+        );
+        let mut remeasure_from = older;
         if s.bore_estimation {
-            let mode = learning_mode(fit.as_ref(), texture, &wm, sn, runout, coherent, st, s);
+            let mode = learning_mode(fit.as_ref(), texture, &wm, errors, coherent, &st.bore, s);
             let mut changed = false;
-            for i in st.block_count - new_blocks..st.block_count {
-                let b = st.blocks[(st.block_head + i) % cap];
-                let points = ring_points(&st.xs, &st.ys, b.start, b.len, inv_c);
+            for b in st.blocks.iter().skip(older) {
                 changed |= st.bore.learn(
-                    points,
+                    b.points(&st.xs, &st.ys, inv_c),
                     mode,
-                    sn,
-                    runout,
+                    errors.noise,
+                    errors.runout,
                     s.bore_tolerance,
                     &mut self.engine.bore,
                 );
             }
             // The new blocks are measured against the refitted geometry; the older ones keep
-            // the sums against the geometry they were measured with unless it moved appreciably.
+            // the sums against the geometry they were measured with unless it moved
+            // appreciably.
             if changed && st.bore.fit(s.bore_tolerance, &self.engine.bore) > RESCAN_MOVE {
-                update(st, 0);
-            } else {
-                update(st, st.block_count - new_blocks);
+                remeasure_from = 0;
             }
-        } else {
-            update(st, st.block_count - new_blocks);
         }
+        st.blocks.measure(
+            remeasure_from,
+            &st.xs,
+            &st.ys,
+            inv_c,
+            &st.bore,
+            errors.noise,
+        );
         texture
     }
 
-    /// The window's cues against the bore geometry, noise corrected.
-    fn window_cues(&self, spec: &Spectral, sn: f64, runout: f64, texture: f64) -> WindowCues {
+    /// The decision stage: the debounced class and the outputs of this analysis.
+    fn report(
+        &mut self,
+        verdict: &Verdict,
+        paper: OrbitClass,
+        cues: &Cues,
+        spec: &SpectralCues,
+        errors: SensorErrors,
+    ) {
         let s = &self.settings;
-        let st = &self.state;
         let c = s.clearance;
-        let lf = s.window_len as f64;
-        let cap = st.blocks.len();
-        let (mut n, mut ratio, mut short, mut env, mut r0) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for i in 0..st.block_count {
-            let b = &st.blocks[(st.block_head + i) % cap];
-            n += b.len as f64;
-            ratio += b.ratio;
-            short += b.short;
-            env += b.at_envelope;
-            r0 += b.r0;
-        }
-        let n = n.max(1.0);
-        let (cu, cv) = st.bore.centre();
-        let radius = st.bore.radius();
-        // Noise per axis relative to the bore.
-        let sb = sn / radius;
-        let mean_t = ratio / n;
-        // Rice: E[r] ≈ s + σ²/(2s) for a point at radius s under 2-D noise σ per axis;
-        // inverted, s = (E + sqrt(E² − 2σ²))/2.
-        let rho = 0.5 * (mean_t + (mean_t * mean_t - 2.0 * sb * sb).max(0.0).sqrt());
-        let mx = st.sums.x / lf;
-        let my = st.sums.y / lf;
-        let var_x = (st.sums.xx / lf - mx * mx).max(0.0);
-        let amp = (2.0 * (var_x - spec.sigma2).max(0.0)).sqrt() / (c * radius);
-        let centroid = (mx / c - cu).hypot(my / c - cv) / radius;
-        // Radial noise σ on a point at the wall adds E[(−n)⁺] = σ/√(2π) to the shortfall, a
-        // runout of amplitude a adds a/π (the mean of the negative half of a cosine); the two
-        // together are taken as the root sum of squares, exact at either limit.
-        let ab = runout / radius;
-        let bias = (sb * sb / core::f64::consts::TAU
-            + ab * ab / (core::f64::consts::PI * core::f64::consts::PI))
-            .sqrt();
-        let shortfall = (short / n - bias).max(0.0);
-        let texture = texture / radius;
-        WindowCues {
-            rho,
-            paper_ratio: r0 / n,
-            amp,
-            centroid,
-            shortfall,
-            texture,
-            envelope_share: env / n,
-            noise: sb,
-        }
-    }
-}
-
-/// Half-width (bins) of the neighbourhood against which a runout line must stand out, and the
-/// share of that neighbourhood's forward excess power its main lobe (±2 bins) must hold.
-const RUNOUT_SPREAD_BINS: usize = 10;
-const RUNOUT_CONCENTRATION: f64 = 0.7;
-/// Largest forward line taken for runout, clearances (the sensor targets' runout is 1–5 %).
-const RUNOUT_MAX: f64 = 0.1;
-/// Smallest forward line taken for runout, clearances. Below it the line changes the cues
-/// by less than their margins, and it is as likely the journal's own synchronous motion
-/// between impacts (the unbalance response of a chattering rotor, `e/c` ≈ 1 %), which the
-/// envelope must not widen over.
-const RUNOUT_MIN: f64 = 0.015;
-/// Allowance of the contact texture per unit of noise (the texture's noise correction is
-/// uncertain by a fraction of the noise).
-const CONTACT_TEXTURE_NOISE: f64 = 0.1;
-/// Allowance of the contact texture per unit of runout.
-const CONTACT_TEXTURE_RUNOUT: f64 = 0.4;
-/// Noise per axis (clearances) above which the texture alone does not prove contact
-/// (about 17 dB).
-const TEXTURE_RELIABLE_NOISE: f64 = 0.05;
-/// Mean resultant length below which the window's points cover most of the circle.
-const LONG_ARC_RESULTANT: f64 = 0.5;
-/// Largest texture of a contact window that covers most of the circle (an ellipse of axes
-/// within ±10 % of each other leaves about 0.07).
-const LONG_ARC_TEXTURE: f64 = 0.1;
-/// Texture (bore radii) above which even a whirl is bouncing: a whirl in contact leaves at
-/// most the ellipse of unequal gains (≈ 0.07) and a little runout.
-const WHIRL_TEXTURE: f64 = 0.15;
-/// Mean radius ratio below which that rough, short-falling path counts as bouncing (a whirl
-/// that drags the housing out on its support shows radii well beyond the bore).
-const WHIRL_TEXTURE_MAX_RATIO: f64 = 1.1;
-/// Texture (bore radii) above which a window not in whirl is bouncing, and its allowance per
-/// unit of noise.
-const TEXTURE_BOUNCE: f64 = 0.04;
-const TEXTURE_BOUNCE_NOISE: f64 = 0.15;
-
-/// Moves of the geometry (clearances) beyond which every block's geometry sums are recomputed.
-const RESCAN_MOVE: f64 = 0.002;
-
-/// The spectral cues of one analysis.
-struct Spectral {
-    /// Noise variance per axis, m².
-    sigma2: f64,
-    /// Dominant line of x, Hz, and whether it passed the tests.
-    fx: f64,
-    x_line: bool,
-    /// Dominant line of z, Hz (signed), whether it passed the tests, and whether it is a whirl.
-    fz: f64,
-    z_line: bool,
-    whirl: bool,
-    /// Amplitude of the forward line taken for runout, m (0 when none).
-    runout: f64,
-}
-
-/// The window's cues against the bore geometry.
-struct WindowCues {
-    /// Noise-corrected mean radius over the local bore radius.
-    rho: f64,
-    /// The paper's uncorrected mean radius about the sensor zero over the clearance.
-    paper_ratio: f64,
-    /// Horizontal amplitude over the bore radius.
-    amp: f64,
-    /// Distance of the orbit centre from the bore centre over the bore radius.
-    centroid: f64,
-    /// Mean shortfall below the bore, noise corrected.
-    shortfall: f64,
-    /// RMS residual of the window's own circle fit over its radius, noise corrected.
-    texture: f64,
-    /// Share of samples within the envelope band of the bore.
-    envelope_share: f64,
-    /// Noise per axis over the bore radius.
-    noise: f64,
-}
-
-/// Width of the band below the local radius (ratio) inside which a sample is at the envelope.
-fn envelope_band(sn: f64) -> f64 {
-    ENVELOPE_SHARE_BAND + 2.0 * sn
-}
-
-/// Band of the envelope share without noise, 1.
-const ENVELOPE_SHARE_BAND: f64 = 0.01;
-
-/// How the new samples of this analysis may teach the bore estimator. A window at a plausible
-/// wall whose texture is smooth (at most [`crate::bore::CONTACT_TEXTURE`] clearances, or
-/// [`LONG_ARC_TEXTURE`] when it covers most of the circle, plus allowances for the noise and
-/// the runout) is in permanent contact — under heavy noise only if a `coherent` spectral line
-/// confirms it; else, at low noise, its envelope counts; else nothing.
-#[allow(clippy::too_many_arguments)]
-fn learning_mode(
-    fit: Option<&crate::bore::CircleFit>,
-    texture: f64,
-    wm: &Moments,
-    sn: f64,
-    runout: f64,
-    coherent: bool,
-    st: &State,
-    s: &Settings,
-) -> Update {
-    let tol = s.bore_tolerance;
-    let Some(f) = fit else {
-        return Update::None;
-    };
-    let (cu, cv) = st.bore.centre();
-    // Mean distance² from the current centre, noise taken out: is the window at a wall?
-    let mean_q = wm.mean_square_distance(cu, cv) - 2.0 * sn * sn;
-    let at_wall = mean_q.max(0.0).sqrt() >= s.no_touchdown_ratio * (1.0 - tol);
-    if !at_wall {
-        return Update::None;
-    }
-    // A long arc (most of the circle: a whirl) may be an ellipse in the sensors' frame
-    // (unequal gains) and a circle fit leaves that in its residual; no bouncing orbit covers
-    // the circle with so smooth a path.
-    let limit = if f.resultant < LONG_ARC_RESULTANT {
-        LONG_ARC_TEXTURE
-    } else {
-        crate::bore::CONTACT_TEXTURE
-    };
-    // The runout correction of the texture (a²/2) is not exact: what it leaves is allowed for.
-    let smooth = texture <= limit + CONTACT_TEXTURE_NOISE * sn + CONTACT_TEXTURE_RUNOUT * runout;
-    if smooth && (sn <= TEXTURE_RELIABLE_NOISE || coherent) {
-        Update::Contact
-    } else if smooth {
-        Update::None
-    } else if sn <= crate::bore::ENVELOPE_MAX_NOISE {
-        Update::Envelope
-    } else {
-        Update::None
-    }
-}
-
-/// The decision of one analysis from the cues: the class, its confidence and the full-rub score.
-fn classify(w: &WindowCues, sp: &Spectral, s: &Settings) -> (OrbitClass, f64, f64) {
-    let rho = w.rho;
-    // The contact cues vote first (they are needed for the whirl exception of the shortfall
-    // test).
-    let score = {
-        let mut votes = 0.0;
-        let mut count = 0.0;
-        if sp.x_line {
-            votes += freq_vote(sp.fx, s.split_frequency);
-            count += 1.0;
-        }
-        if sp.z_line {
-            votes += if sp.whirl {
-                freq_vote(sp.fz, s.split_frequency)
-            } else {
-                PLANAR_VOTE
-            };
-            count += 1.0;
-        }
-        votes += ((w.amp - s.amplitude_split) / SHAPE_VOTE_WIDTH).tanh();
-        votes += ((s.centroid_split - w.centroid) / SHAPE_VOTE_WIDTH).tanh();
-        count += 2.0;
-        votes / count
-    };
-    let short_d = shortfall_distance(w.shortfall, s);
-    let tex_d = if s.bore_estimation {
-        (w.texture - (TEXTURE_BOUNCE + TEXTURE_BOUNCE_NOISE * w.noise))
-            * (RADIUS_MARGIN_WIDTH / TEXTURE_BOUNCE)
-    } else {
-        f64::NEG_INFINITY
-    };
-    if rho < s.no_touchdown_ratio {
-        (
-            OrbitClass::NoTouchdown,
-            margin(s.no_touchdown_ratio - rho),
-            0.0,
-        )
-    } else if rho < s.contact_ratio {
-        let d = (rho - s.no_touchdown_ratio).min(s.contact_ratio - rho);
-        (OrbitClass::RubBouncing, margin(d), 0.0)
-    } else if score > 0.0
-        && !(w.texture > WHIRL_TEXTURE + TEXTURE_BOUNCE_NOISE * w.noise
-            && short_d > 0.0
-            && rho < WHIRL_TEXTURE_MAX_RATIO)
-    {
-        // A whirl round the bore (unless its path is far rougher than any contact and falls
-        // short of the wall: a rotor thrown round the bore from impact to impact): the shortfall is not a flight here, the race and its
-        // support orbit with the rotor, and the housing-fixed sensor sees r < c.
-        let conf = margin(rho - s.contact_ratio) * (0.5 + 0.5 * score);
-        (OrbitClass::FullRub, conf, score)
-    } else if short_d > 0.0 || tex_d > 0.0 {
-        let conf = margin(short_d.max(tex_d).min(rho - s.no_touchdown_ratio));
-        (OrbitClass::RubBouncing, conf, score)
-    } else {
-        let d = (rho - s.contact_ratio).min(-short_d).min(-tex_d);
-        let conf = margin(d) * (0.5 - 0.5 * score);
-        (OrbitClass::Pendulum, conf, score)
-    }
-}
-
-/// The samples `start .. start + len` of the ring (wrapping), in clearances (`inv_c = 1/c₀`).
-#[inline]
-fn ring_points<'a>(
-    xs: &'a [f64],
-    ys: &'a [f64],
-    start: usize,
-    len: usize,
-    inv_c: f64,
-) -> impl Iterator<Item = (f64, f64)> + Clone + 'a {
-    let l = xs.len();
-    let first = len.min(l - start);
-    let a = xs[start..start + first]
-        .iter()
-        .zip(&ys[start..start + first]);
-    let b = xs[..len - first].iter().zip(&ys[..len - first]);
-    a.chain(b).map(move |(&x, &y)| (x * inv_c, y * inv_c))
-}
-
-/// The geometry-free sums of a block's samples, in clearances about the sensor zero: their
-/// moments and Σ r.
-fn block_sums(xs: &[f64], ys: &[f64], start: usize, len: usize, inv_c: f64) -> (Moments, f64) {
-    let mut m = Moments::default();
-    let mut r0 = 0.0;
-    for (u, v) in ring_points(xs, ys, start, len, inv_c) {
-        m.add(u, v, 1.0);
-        r0 += (u * u + v * v).sqrt();
-    }
-    (m, r0)
-}
-
-/// A block's sums against the bore: Σ r/R_local, Σ (r/R_local)², Σ max(0, 1 − r/R_local) and
-/// the count within `band` of the envelope.
-fn block_geometry(
-    xs: &[f64],
-    ys: &[f64],
-    start: usize,
-    len: usize,
-    inv_c: f64,
-    bore: &BoreState,
-    band: f64,
-) -> BlockGeometry {
-    let (cu, cv) = bore.centre();
-    let (mut ratio, mut ratio2, mut short, mut env) = (0.0, 0.0, 0.0, 0.0);
-    for (u, v) in ring_points(xs, ys, start, len, inv_c) {
-        let (du, dv) = (u - cu, v - cv);
-        let r = (du * du + dv * dv).sqrt();
-        let t = if r > 0.0 {
-            r / bore.local_radius(du, dv)
+        let st = &mut self.state;
+        let d = &mut st.decision;
+        let raw = verdict.class;
+        d.ready = true;
+        // The first analysis sets the class: there is no established class to protect yet.
+        d.class = if d.analyses == 0 {
+            raw
+        } else {
+            st.debounce.update(d.class, raw, s.hysteresis)
+        };
+        d.raw_class = raw;
+        d.paper_class = paper;
+        d.mean_radius_ratio = cues.mean_radius;
+        d.dominant_frequency = if cues.x_line.significant {
+            cues.x_line.frequency
         } else {
             0.0
         };
-        ratio += t;
-        ratio2 += t * t;
-        short += (1.0 - t).max(0.0);
-        env += if t >= 1.0 - band { 1.0 } else { 0.0 };
+        d.whirl_frequency = cues.z_line.whirl().unwrap_or(0.0);
+        d.horizontal_amplitude_ratio = cues.amplitude;
+        d.centroid_ratio = cues.centroid;
+        d.shortfall_ratio = cues.shortfall;
+        d.noise_std = spec.noise_variance.sqrt();
+        d.full_rub_score = verdict.full_rub_score;
+        d.texture = cues.texture;
+        d.envelope_share = cues.envelope_share;
+        d.runout = errors.runout * c;
+        d.bore = st.bore.estimate(c);
+        let conf = verdict.confidence;
+        d.confidence = if raw == d.class { conf } else { 1.0 - conf }.clamp(0.0, 1.0);
+        d.analyses += 1;
     }
-    BlockGeometry {
-        ratio,
-        ratio2,
-        short,
-        at_envelope: env,
-    }
-}
-
-/// A block's sums against the bore (see [`Block`]).
-struct BlockGeometry {
-    ratio: f64,
-    ratio2: f64,
-    short: f64,
-    at_envelope: f64,
-}
-
-/// Copies one contiguous part of the ring into the FFT buffer, mean removed and tapered.
-#[inline]
-fn copy_tapered(xs: &[f64], ys: &[f64], taper: &[f64], out: &mut [Complex64], mx: f64, my: f64) {
-    for (((&x, &y), &w), b) in xs.iter().zip(ys).zip(taper).zip(out.iter_mut()) {
-        *b = Complex64::new((x - mx) * w, (y - my) * w);
-    }
-}
-
-/// Signed distance of the shortfall above its threshold, scaled to the width of the radius
-/// margin (the shortfall threshold is half as wide): > 0 bouncing.
-fn shortfall_distance(shortfall: f64, s: &Settings) -> f64 {
-    (shortfall - s.shortfall_ratio) * (RADIUS_MARGIN_WIDTH / (0.5 * s.shortfall_ratio))
-}
-
-/// Confidence of a threshold decision taken at distance `d ≥ 0` from the threshold: 0.5 at
-/// the threshold, → 1 far from it.
-fn margin(d: f64) -> f64 {
-    0.5 + 0.5 * (d.max(0.0) / RADIUS_MARGIN_WIDTH).tanh()
-}
-
-/// Vote of a line at `f` (Hz, either sign) for full rub: +1 well above the split, −1 well
-/// below, `tanh(1.5·log₂(|f|/split))`.
-fn freq_vote(f: f64, split: f64) -> f64 {
-    let f = f.abs().max(1e-9 * split);
-    (FREQ_VOTE_GAIN * (f / split).log2()).tanh()
-}
-
-/// Offset (in bins, within ±½) of the vertex of the parabola through the logarithms of a
-/// peak and its neighbours.
-fn parabolic(left: f64, mid: f64, right: f64) -> f64 {
-    if left <= 0.0 || mid <= 0.0 || right <= 0.0 {
-        return 0.0;
-    }
-    let (a, b, c) = (left.ln(), mid.ln(), right.ln());
-    let den = a - 2.0 * b + c;
-    if den >= 0.0 {
-        return 0.0;
-    }
-    (0.5 * (a - c) / den).clamp(-0.5, 0.5)
-}
-
-/// Mean power of the noise in a periodogram, robust to the few bins that carry lines.
-///
-/// The periodogram of white Gaussian noise is exponentially distributed with mean μ. The
-/// estimate is an iterated clipped mean: keep the bins below `T·μ` (T = 4), whose mean is
-/// `κ·μ` with `κ = (1 − (1 + T)e^−T)/(1 − e^−T)`, divide by κ, repeat until it settles
-/// (≤ 3 passes). It starts from the smallest of 8 block means (a block without lines is
-/// already close). Every second bin is used: with a taper and zero padding neighbouring bins
-/// are correlated anyway; the ≈ 500 used of the 1024 bins at the defaults estimate the floor
-/// within about 5 % (power), i.e. the noise standard deviation within about 2.5 %.
-pub(crate) fn noise_floor(p: &[f64]) -> f64 {
-    const T: f64 = 4.0;
-    const BLOCKS: usize = 8;
-    const STRIDE: usize = 2;
-    let kappa = (1.0 - (1.0 + T) * (-T).exp()) / (1.0 - (-T).exp());
-    let len = p.len().div_ceil(STRIDE);
-    if len == 0 {
-        return 0.0;
-    }
-    let per = len.div_ceil(BLOCKS);
-    let mut mu = f64::INFINITY;
-    let mut total = 0.0;
-    for block in p.chunks(STRIDE * per) {
-        let sum: f64 = block.iter().step_by(STRIDE).sum();
-        total += sum;
-        mu = mu.min(sum / block.len().div_ceil(STRIDE) as f64);
-    }
-    if mu.is_nan() || mu <= 0.0 {
-        mu = total / len as f64;
-    }
-    for _ in 0..3 {
-        let lim = T * mu;
-        let (mut sum, mut cnt) = (0.0, 0.0);
-        for &v in p.iter().step_by(STRIDE) {
-            // Branch-free: the comparison is unpredictable on noise.
-            let keep = if v <= lim { 1.0 } else { 0.0 };
-            sum += keep * v;
-            cnt += keep;
-        }
-        if cnt == 0.0 {
-            break;
-        }
-        let next = sum / cnt / kappa;
-        let settled = (mu - next).abs() <= 1e-3 * mu;
-        mu = next;
-        if settled {
-            break;
-        }
-    }
-    mu
 }
 
 #[cfg(test)]

@@ -300,6 +300,7 @@ fn transition_is_reported_within_two_windows() {
 
 #[test]
 fn fft_path_matches_a_naive_dft() {
+    use rustfft::num_complex::Complex64;
     // A tiny window so that the naive DFT is cheap; window 100 → FFT 128 (zero padded).
     let mut s = settings();
     s.window_len = 100;
@@ -322,7 +323,13 @@ fn fft_path_matches_a_naive_dft() {
     let mx = wx.iter().sum::<f64>() / 100.0;
     let my = wy.iter().sum::<f64>() / 100.0;
     let n = 128;
-    let scale = det.engine.buf.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let scale = det
+        .engine
+        .spectra
+        .buf
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
     for k in 0..n {
         let mut acc = Complex64::new(0.0, 0.0);
         for i in 0..100 {
@@ -330,12 +337,12 @@ fn fft_path_matches_a_naive_dft() {
             let z = Complex64::new((wx[i] - mx) * w, (wy[i] - my) * w);
             acc += z * Complex64::from_polar(1.0, -TAU * (k * i) as f64 / n as f64);
         }
-        let got = det.engine.buf[k];
+        let got = det.engine.spectra.buf[k];
         assert!(
             (got - acc).norm() <= 1e-12 * scale,
             "bin {k}: {got} vs {acc}"
         );
-        assert!((det.engine.pz[k] - acc.norm_sqr()).abs() <= 1e-12 * scale * scale);
+        assert!((det.engine.spectra.pz[k] - acc.norm_sqr()).abs() <= 1e-12 * scale * scale);
     }
     // The spectrum of x alone from the full spectrum.
     for k in 0..=n / 2 {
@@ -345,7 +352,7 @@ fn fft_path_matches_a_naive_dft() {
             acc += (x - mx) * w * Complex64::from_polar(1.0, -TAU * (k * i) as f64 / n as f64);
         }
         assert!(
-            (det.engine.px[k] - acc.norm_sqr()).abs() <= 1e-12 * scale * scale,
+            (det.engine.spectra.px[k] - acc.norm_sqr()).abs() <= 1e-12 * scale * scale,
             "x bin {k}"
         );
     }
@@ -353,6 +360,7 @@ fn fft_path_matches_a_naive_dft() {
 
 #[test]
 fn dirty_scratch_and_work_buffers_do_not_change_results() {
+    use rustfft::num_complex::Complex64;
     let s = settings();
     let mut sig = synth::pendulum(C, FS, 0.6, 0.3, s.pendulum_frequency);
     synth::add_noise_snr(&mut sig, 15.0, 3);
@@ -367,7 +375,7 @@ fn dirty_scratch_and_work_buffers_do_not_change_results() {
         // Fill every work buffer with garbage between samples.
         // The FFT buffer carries a pending analysis to the next push; otherwise it is scratch.
         let pending = dirty.state.pending;
-        let e = &mut dirty.engine;
+        let e = &mut dirty.engine.spectra;
         for z in e.scratch.iter_mut() {
             *z = Complex64::new(rng.gaussian() * 1e9, f64::NAN);
         }
@@ -538,18 +546,6 @@ fn running_sums_do_not_drift() {
         "{} vs {exact}",
         st.sums.xx
     );
-}
-
-#[test]
-fn noise_floor_of_exponential_bins_with_lines() {
-    let mut rng = Rng::new(77);
-    let mut p: Vec<f64> = (0..4096).map(|_| -2.0 * rng.uniform().ln()).collect(); // mean 2
-    for k in [10, 11, 12, 500, 501] {
-        p[k] = 1e6;
-    }
-    let mu = noise_floor(&p);
-    assert!((mu / 2.0 - 1.0).abs() < 0.06, "{mu}");
-    assert_eq!(noise_floor(&[0.0; 64]), 0.0);
 }
 
 /// Share of analyses (after the debounce has had its first `hysteresis` analyses) whose

@@ -1,5 +1,6 @@
 //! The bore-geometry estimator: where the contact circle is in the sensors' frame, and how
-//! large it is, measured from the orbit itself.
+//! large it is, measured from the orbit itself. The method with its equations:
+//! `docs/model.md`, section "The identifier", subsection "Bore estimation".
 //!
 //! On a real machine the displacement sensors are zeroed on the magnetic centre the AMB holds,
 //! not on the centre of the touchdown bearing; the clearance is known to a tolerance and
@@ -563,11 +564,10 @@ impl BoreState {
         self.check_geometry(tolerance)
     }
 
-    /// Completes a state restored from bytes: checks the map, refits the geometry from it
-    /// (the prior while no sector has taken points: every sector that has keeps a weight of
-    /// at least one sample, and every map that took points was fitted), unless the snapshot
-    /// kept it, and checks the geometry. The refit repeats the detector's last fit on the
-    /// same map, so the restored geometry is bit-identical.
+    /// Completes a state restored from bytes. Checks the map; unless the snapshot kept the
+    /// geometry, refits it from the map, which repeats the last fit on the same map bit for
+    /// bit (the prior while no sector has taken points: a sector that has keeps a weight of at
+    /// least one sample, and every map that took points was fitted); checks the geometry.
     pub fn restore(&mut self, tolerance: f64, scratch: &BoreScratch) -> Result<(), String> {
         self.check_map()?;
         if !self.kept {

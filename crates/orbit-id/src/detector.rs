@@ -130,8 +130,27 @@ struct Sums {
     yy: f64,
 }
 
+impl Sums {
+    #[inline]
+    fn add(&mut self, x: f64, y: f64) {
+        self.x += x;
+        self.y += y;
+        self.xx += x * x;
+        self.yy += y * y;
+    }
+
+    #[inline]
+    fn remove(&mut self, x: f64, y: f64) {
+        self.x -= x;
+        self.y -= y;
+        self.xx -= x * x;
+        self.yy -= y * y;
+    }
+}
+
 /// The mutable state of a detector: everything that changes with the samples. Together
-/// with the [`Settings`] it is the complete snapshot that serialisation carries.
+/// with the [`Settings`] it is the snapshot that serialisation carries (the bore estimate as
+/// the map its geometry is fitted to, see [`BoreState`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct State {
     xs: Vec<f64>,
@@ -363,25 +382,14 @@ impl Detector {
         let st = &mut self.state;
         let h = st.head;
         if st.filled == l {
-            let (ox, oy) = (st.xs[h], st.ys[h]);
-            st.sums.x -= ox;
-            st.sums.y -= oy;
-            st.sums.xx -= ox * ox;
-            st.sums.yy -= oy * oy;
+            st.sums.remove(st.xs[h], st.ys[h]);
         } else {
             st.filled += 1;
         }
         st.xs[h] = x;
         st.ys[h] = y;
-        let (x2, y2) = (x * x, y * y);
-        st.sums.x += x;
-        st.sums.y += y;
-        st.sums.xx += x2;
-        st.sums.yy += y2;
-        st.fresh.x += x;
-        st.fresh.y += y;
-        st.fresh.xx += x2;
-        st.fresh.yy += y2;
+        st.sums.add(x, y);
+        st.fresh.add(x, y);
         st.fresh_count += 1;
         if st.fresh_count == l {
             st.sums = st.fresh;
@@ -439,7 +447,7 @@ impl Detector {
         let cues = Cues::measure(&self.state, s, &spec, errors, texture);
         let verdict = classify(&cues, s);
         let paper = paper_class(&cues, s);
-        self.report(&verdict, paper, &cues, &spec, errors);
+        self.report(verdict, paper, &cues, &spec, errors);
     }
 
     /// The geometry stage: closes the block of the samples taken since the last analysis and
@@ -498,7 +506,7 @@ impl Detector {
     /// The decision stage: the debounced class and the outputs of this analysis.
     fn report(
         &mut self,
-        verdict: &Verdict,
+        verdict: Verdict,
         paper: OrbitClass,
         cues: &Cues,
         spec: &SpectralCues,

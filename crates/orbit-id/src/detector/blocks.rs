@@ -1,7 +1,7 @@
 //! The window as blocks of hops: each hop's samples become a block holding their moments (for
 //! the circle fits) and their sums against the bore geometry, so that an analysis sums blocks
 //! instead of samples and re-measures samples only when the geometry moves. See
-//! `docs/model.md`, section "The identifier".
+//! `docs/model.md`, section "The identifier", subsections "Cues" and "Bore estimation".
 
 use serde::{Deserialize, Serialize};
 

@@ -1,6 +1,6 @@
 //! The decision of one analysis from its cues and the settings alone: no signal, no state.
-//! The rule is described in the crate documentation ("Decision rule") and in
-//! `docs/model.md`, section "The identifier".
+//! The rule is described in `docs/model.md`, section "The identifier", subsection
+//! "Classification and debounce", and in the crate documentation ("Decision rule").
 
 use orbit_class::OrbitClass;
 
@@ -44,8 +44,9 @@ pub(super) struct Verdict {
 /// contact, a positive [`full_rub_score`] is a full rub (unless the path is far rougher than
 /// any contact and falls short of the wall: a rotor thrown round the bore from impact to
 /// impact); otherwise a shortfall or a texture above its threshold is bouncing, and the rest
-/// is pendulum vibration. The confidence is `0.5 + 0.5·tanh(d/0.02)` of the distance `d` to
-/// the nearest threshold of the decision, in contact times `0.5 ± 0.5·S`.
+/// is pendulum vibration. The confidence is the margin `0.5 + 0.5·tanh(d/0.02)` of the distance
+/// `d` to the nearest threshold of the decision, for a full rub times `(1 + S)/2` and for a
+/// pendulum times `(1 − S)/2` (`S` the score).
 pub(super) fn classify(c: &Cues, s: &Settings) -> Verdict {
     let rho = c.mean_radius;
     // The contact cues vote first (they are needed for the whirl exception of the shortfall

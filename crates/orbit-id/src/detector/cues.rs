@@ -1,6 +1,6 @@
 //! The cues of one analysis window: every quantity the classification reads, measured
 //! against the bore geometry and corrected for the sensor noise and runout. See
-//! `docs/model.md`, section "The identifier".
+//! `docs/model.md`, section "The identifier", subsections "Noise correction" and "Cues".
 
 use core::f64::consts::{PI, TAU};
 

@@ -1,4 +1,5 @@
-//! The debounce of the reported class (see `docs/model.md`, section "The identifier").
+//! The debounce of the reported class (see `docs/model.md`, section "The identifier",
+//! subsection "Classification and debounce").
 
 use orbit_class::OrbitClass;
 use serde::{Deserialize, Serialize};

@@ -1,6 +1,7 @@
 //! What one window says about the bore geometry: its own circle and its *texture* (how far
 //! its path is from a smooth contact curve), and how its new samples may teach the bore
-//! estimator. See `docs/model.md`, section "The identifier", and [`crate::bore`].
+//! estimator. See `docs/model.md`, section "The identifier", subsection "Bore estimation", and
+//! [`crate::bore`].
 
 use super::spectra::SensorErrors;
 use crate::bore::{BoreState, CONTACT_TEXTURE, CircleFit, ENVELOPE_MAX_NOISE, Moments, Update};

@@ -1,4 +1,5 @@
-//! The noise floor of a periodogram (see `docs/model.md`, section "The identifier").
+//! The noise floor of a periodogram (see `docs/model.md`, section "The identifier", subsection
+//! "Noise correction").
 
 /// Mean power of the noise in a periodogram, robust to the few bins that carry lines.
 ///

@@ -1,6 +1,7 @@
 //! The spectral stage of an analysis: the window into one FFT, the power spectra of
 //! `z = x + i·y` and of `x` from it, the noise floor, the dominant lines with their tests, and
-//! the runout line. See `docs/model.md`, section "The identifier".
+//! the runout line. See `docs/model.md`, section "The identifier", subsections "Windows and
+//! spectra" and "Runout".
 //!
 //! The FFT, its scratch and both power spectra live in buffers allocated once from the
 //! settings; nothing here allocates.

@@ -40,6 +40,20 @@ fn whirl() -> Cues {
     }
 }
 
+/// In contact, no significant line, amplitude and centre at their splits: every vote 0.
+fn neutral(s: &Settings) -> Cues {
+    Cues {
+        x_line: XLine {
+            frequency: 500.0,
+            significant: false,
+        },
+        z_line: ZLine::Absent,
+        amplitude: s.amplitude_split,
+        centroid: s.centroid_split,
+        ..pendulum()
+    }
+}
+
 /// The documented confidence of a threshold decision at distance `d`.
 fn documented_margin(d: f64) -> f64 {
     0.5 + 0.5 * (d.max(0.0) / 0.02).tanh()
@@ -95,16 +109,7 @@ fn the_full_rub_score_is_the_mean_of_the_votes_present() {
     let s = settings();
     let split = s.split_frequency;
     // Only the two geometric votes, both at their splits: 0.
-    let neutral = Cues {
-        x_line: XLine {
-            frequency: 500.0,
-            significant: false,
-        },
-        z_line: ZLine::Absent,
-        amplitude: s.amplitude_split,
-        centroid: s.centroid_split,
-        ..pendulum()
-    };
+    let neutral = neutral(&s);
     assert_eq!(full_rub_score(&neutral, &s), 0.0);
     let amp = Cues {
         amplitude: s.amplitude_split + 0.1,
@@ -172,16 +177,7 @@ fn in_contact_a_positive_score_is_full_rub() {
     let want = documented_margin(c.mean_radius - s.contact_ratio) * (0.5 + 0.5 * score);
     assert!(close(v.confidence, want), "{v:?}");
     // A score of exactly 0 is not a full rub.
-    let neutral = Cues {
-        x_line: XLine {
-            frequency: 500.0,
-            significant: false,
-        },
-        z_line: ZLine::Absent,
-        amplitude: s.amplitude_split,
-        centroid: s.centroid_split,
-        ..pendulum()
-    };
+    let neutral = neutral(&s);
     assert_eq!(classify(&neutral, &s).class, OrbitClass::Pendulum);
     // A whirl's shortfall is the race orbiting with it, not a flight; a rough texture alone
     // is not either.

@@ -17,6 +17,8 @@
 //!
 //! # Method
 //!
+//! In brief here; in full, with the derivations, in `docs/model.md`, section "The identifier".
+//!
 //! Every sample enters a ring buffer of `window_len` samples and O(1) running sums (Σx, Σy,
 //! Σx², Σy²). Once the window is full, every `hop` samples one analysis runs (its work is
 //! bounded by the window and the hop, not by the history):

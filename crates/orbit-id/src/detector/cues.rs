@@ -22,11 +22,11 @@ pub(super) struct Cues {
     pub x_line: XLine,
     /// The dominant line of `z = x + i·y`.
     pub z_line: ZLine,
-    /// Horizontal amplitude `sqrt(2(var x − σ²))/R`: 1 for a whirl round the bore, `sin φ₀`
-    /// for a pendulum swinging by ±φ₀.
+    /// Horizontal amplitude `sqrt(2(var x − σ²))/R`: 1 for a whirl round the bore,
+    /// `sqrt(1 − J₀(2φ₀))`, a little more than `sin φ₀`, for a pendulum swinging by ±φ₀.
     pub amplitude: f64,
     /// Distance of the orbit centre (the window mean of `z`) from the bore centre over `R`:
-    /// ≈ 1 for a pendulum at the bottom, ≈ 0 for a whirl.
+    /// `J₀(φ₀) ≥ 0.47` for a pendulum swinging by ±φ₀ (1 at rest), ≈ 0 for a whirl.
     pub centroid: f64,
     /// Mean shortfall of the radius below the bore, `mean(max(0, 1 − r/R_local))`, less what
     /// noise and runout add at the wall: 0 in permanent contact, the depth × duration of the

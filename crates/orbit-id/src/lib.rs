@@ -17,6 +17,8 @@
 //!
 //! # Method
 //!
+//! In brief here; in full, with the derivations, in `docs/model.md`, section "The identifier".
+//!
 //! Every sample enters a ring buffer of `window_len` samples and O(1) running sums (Σx, Σy,
 //! Σx², Σy²). Once the window is full, every `hop` samples one analysis runs (its work is
 //! bounded by the window and the hop, not by the history):
@@ -140,7 +142,9 @@
 //!
 //! `Clone` is a complete snapshot; serialisation (serde) carries the settings and the state and
 //! rebuilds the FFT plan and work buffers when deserialised (a pending FFT is recomputed from
-//! the unchanged window, so a restored detector continues bit-identically).
+//! the unchanged window, and the bore geometry is refitted from the contact-point map it was
+//! fitted to, so a restored detector continues bit-identically). A snapshot of another format
+//! ([`SNAPSHOT_FORMAT`]) is refused by its number.
 #![forbid(unsafe_code)]
 
 pub mod bore;

@@ -6,7 +6,8 @@
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use orbit_id::{Detector, Settings, synth};
+use fixtures::synth;
+use orbit_id::{Detector, Settings};
 
 const C: f64 = 0.25e-3;
 const FS: f64 = 10e3;

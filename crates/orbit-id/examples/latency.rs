@@ -7,7 +7,8 @@
 
 use std::time::Instant;
 
-use orbit_id::{Detector, Settings, synth};
+use fixtures::synth;
+use orbit_id::{Detector, Settings};
 
 fn main() {
     let c = 0.25e-3;

@@ -794,7 +794,7 @@ mod tests {
 
     #[test]
     fn kasa_fit_of_a_noisy_circle_is_unbiased() {
-        let mut rng = crate::synth::Rng::new(7);
+        let mut rng = fixtures::synth::Rng::new(7);
         let s = 0.05;
         let mut m = Moments::default();
         for i in 0..20000 {

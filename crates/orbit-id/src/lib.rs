@@ -6,7 +6,7 @@
 //! use orbit_id::{Detector, OrbitClass, Settings};
 //! let c = 0.25e-3; // radial clearance, m
 //! let mut det = Detector::new(Settings::derived(c, 10e3)).unwrap();
-//! let sig = orbit_id::synth::full_rub(c, 10e3, 0.5, -700.0, 1.0);
+//! let sig = fixtures::synth::full_rub(c, 10e3, 0.5, -700.0, 1.0);
 //! for (&x, &y) in sig.x.iter().zip(&sig.y) {
 //!     det.push(x, y);
 //! }
@@ -147,7 +147,6 @@ pub mod bore;
 mod detector;
 pub mod paper;
 mod settings;
-pub mod synth;
 
 pub use detector::{Decision, Detector, MAX_ABS_RATIO, SNAPSHOT_FORMAT, State};
 pub use orbit_class::OrbitClass;

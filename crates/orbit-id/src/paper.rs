@@ -83,13 +83,13 @@ mod tests {
     fn window_form_on_clean_signals() {
         let c = 0.25e-3;
         let s = Settings::derived(c, 10e3);
-        let p = crate::synth::pendulum(c, 10e3, 0.2, 0.3, s.pendulum_frequency);
+        let p = fixtures::synth::pendulum(c, 10e3, 0.2, 0.3, s.pendulum_frequency);
         let l = s.window_len;
         let (class, rho, f) = paper_classify_window(&p.x[..l], &p.y[..l], &s);
         assert_eq!(class, OrbitClass::Pendulum);
         assert!((rho - 1.0).abs() < 1e-9);
         assert!((f - s.pendulum_frequency).abs() < 10e3 / 1024.0);
-        let w = crate::synth::full_rub(c, 10e3, 0.2, -700.0, 1.0);
+        let w = fixtures::synth::full_rub(c, 10e3, 0.2, -700.0, 1.0);
         let (class, _, f) = paper_classify_window(&w.x[..l], &w.y[..l], &s);
         assert_eq!(class, OrbitClass::FullRub);
         assert!((f - 700.0).abs() < 10e3 / 1024.0);

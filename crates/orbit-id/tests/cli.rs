@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::Command;
 
-use orbit_id::synth;
+use fixtures::synth;
 
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("orbit-id-cli-{}-{name}", std::process::id()));

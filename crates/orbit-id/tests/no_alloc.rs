@@ -1,6 +1,7 @@
 //! After construction the per-sample path never touches the heap.
 
-use orbit_id::{Detector, Settings, synth};
+use fixtures::synth;
+use orbit_id::{Detector, Settings};
 
 #[test]
 fn pushing_100k_samples_allocates_nothing() {

@@ -8,8 +8,9 @@
 //! own, so it changes late) to one analysis window after it (the identifier cannot report a
 //! response before a window of it has been seen).
 
+use fixtures::scenarios;
 use orbit_id::{Detector, Settings};
-use rotor_dynamics::{Plant, PlantParams, scenarios};
+use rotor_dynamics::{Plant, PlantParams};
 
 const FS: f64 = 10e3;
 
@@ -20,7 +21,7 @@ struct Score {
 
 fn score(name: &str) -> Score {
     let sc = scenarios::by_name(name).expect("scenario exists");
-    score_installed(name, &sc.params, 1.0)
+    score_installed(name, &sc.params(), 1.0)
 }
 
 /// The score of scenario `name` with the plant parameters `params` (the scenario's, with
@@ -194,7 +195,7 @@ fn every_reference_scenario_agrees_under_installation_imperfections() {
         let sc = scenarios::by_name(&name).unwrap();
         let c = sc.identifier_clearance;
         for inst in &INSTALLATIONS {
-            let mut p = sc.params.clone();
+            let mut p: PlantParams = sc.params();
             p.sensor_offset_x = inst.offset.0 * c;
             p.sensor_offset_y = inst.offset.1 * c;
             p.sensor_gain_x = inst.gains.0;

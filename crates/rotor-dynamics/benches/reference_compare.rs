@@ -19,7 +19,8 @@
 
 use std::time::Instant;
 
-use rotor_dynamics::{Plant, PlantParams, scenarios};
+use fixtures::scenarios;
+use rotor_dynamics::{Plant, PlantParams};
 use serde_json::{Value, json};
 
 /// Best-of-`reps` wall time of a run to `stop` with communication step `dt` (reading all
@@ -99,18 +100,19 @@ fn main() {
     }
     let name = &args[1];
     let sc = scenarios::by_name(name).unwrap_or_else(|| panic!("unknown scenario {name}"));
+    let params: PlantParams = sc.params();
     let t_cmp: f64 = args[2].parse().expect("T_COMPARE");
     let dt_out: f64 = args[3].parse().expect("DT_OUT");
     let stiffnesses = list(args.get(4));
     let times = list(args.get(5));
     let reps: usize = args.get(6).map_or(5, |r| r.parse().expect("REPS"));
 
-    let (wall, steps) = timed_with(&sc.params, t_cmp, dt_out, reps, false);
-    let (wall_out, _) = timed_with(&sc.params, t_cmp, dt_out, reps, true);
-    let (wall_1ms, steps_1ms) = timed_with(&sc.params, t_cmp, 1e-3, reps, false);
+    let (wall, steps) = timed_with(&params, t_cmp, dt_out, reps, false);
+    let (wall_out, _) = timed_with(&params, t_cmp, dt_out, reps, true);
+    let (wall_1ms, steps_1ms) = timed_with(&params, t_cmp, 1e-3, reps, false);
     // Cost of one `outputs()` call (contact evaluation and the truth-window statistics).
     let outputs_ns = {
-        let mut plant = Plant::new(sc.params.clone()).unwrap();
+        let mut plant = Plant::new(params.clone()).unwrap();
         plant.advance_to(t_cmp.min(0.5)).unwrap();
         let n = 200_000;
         let t0 = Instant::now();
@@ -124,13 +126,14 @@ fn main() {
         "wall_s": wall, "steps": steps, "wall_1ms_s": wall_1ms, "steps_1ms": steps_1ms,
         "wall_with_outputs_s": wall_out, "outputs_ns": outputs_ns,
         "columns": ["t", "x", "y", "vx", "vy", "speed", "race_speed", "penetration", "contact_force"],
-        "trajectory": trajectory(&sc.params, t_cmp, dt_out),
+        "trajectory": trajectory(&params, t_cmp, dt_out),
     });
 
     let mut rtf = Vec::new();
     for s in scenarios::all() {
-        let (w3, n3) = timed(&s.params, s.stop_time, 1e-3, reps.min(3));
-        let (w4, n4) = timed(&s.params, s.stop_time, 1e-4, reps.min(3));
+        let p: PlantParams = s.params();
+        let (w3, n3) = timed(&p, s.stop_time, 1e-3, reps.min(3));
+        let (w4, n4) = timed(&p, s.stop_time, 1e-4, reps.min(3));
         rtf.push(json!({
             "scenario": s.name, "stop_time": s.stop_time,
             "wall_1ms_s": w3, "steps_1ms": n3, "rtf_1ms": s.stop_time / w3,
@@ -142,7 +145,7 @@ fn main() {
     for &k in &stiffnesses {
         let p = PlantParams {
             contact_stiffness: k,
-            ..sc.params.clone()
+            ..params.clone()
         };
         let (w, n) = timed_with(&p, 0.2, 1e-3, reps.min(3), false);
         stiff.push(json!({"contact_stiffness": k, "stop_time": 0.2, "wall_s": w, "steps": n}));
@@ -150,9 +153,9 @@ fn main() {
 
     let mut sim = Vec::new();
     for other in [name.as_str(), "full_rub_seized_race"] {
-        let s = scenarios::by_name(other).unwrap();
+        let p: PlantParams = scenarios::by_name(other).unwrap().params();
         for &t in &times {
-            let (w, n) = timed_with(&s.params, t, 1e-3, reps.min(3), false);
+            let (w, n) = timed_with(&p, t, 1e-3, reps.min(3), false);
             sim.push(json!({"scenario": other, "stop_time": t, "wall_s": w, "steps": n}));
         }
     }

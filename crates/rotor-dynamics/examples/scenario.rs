@@ -10,7 +10,8 @@ use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use rotor_dynamics::{Plant, scenarios};
+use fixtures::scenarios;
+use rotor_dynamics::Plant;
 
 fn run_csv(name: &str, out: &str, dt: f64) -> Result<(), String> {
     let sc = scenarios::by_name(name).ok_or_else(|| {
@@ -19,7 +20,7 @@ fn run_csv(name: &str, out: &str, dt: f64) -> Result<(), String> {
             scenarios::names()
         )
     })?;
-    let mut plant = Plant::new(sc.params.clone()).map_err(|e| e.to_string())?;
+    let mut plant = Plant::new(sc.params()).map_err(|e| e.to_string())?;
     let file = std::fs::File::create(out).map_err(|e| format!("cannot create {out}: {e}"))?;
     let mut w = std::io::BufWriter::new(file);
     writeln!(
@@ -78,7 +79,7 @@ fn rtf(step: f64) -> Result<(), String> {
         let mut best = f64::INFINITY;
         let mut steps = 0;
         for _ in 0..3 {
-            let mut plant = Plant::new(sc.params.clone()).map_err(|e| e.to_string())?;
+            let mut plant = Plant::new(sc.params()).map_err(|e| e.to_string())?;
             let n = (sc.stop_time / step).round() as usize;
             let t0 = Instant::now();
             for i in 1..=n {

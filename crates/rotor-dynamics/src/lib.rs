@@ -61,7 +61,6 @@ pub mod model;
 pub mod params;
 pub mod plant;
 mod rng;
-pub mod scenarios;
 pub mod truth;
 
 pub use orbit_class::OrbitClass;

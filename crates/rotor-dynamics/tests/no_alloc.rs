@@ -1,6 +1,7 @@
 //! `advance_to` and `outputs` allocate nothing (counted with a global counting allocator).
 
-use rotor_dynamics::{Plant, scenarios};
+use fixtures::scenarios;
+use rotor_dynamics::Plant;
 
 #[test]
 fn advance_to_does_not_allocate() {
@@ -10,7 +11,7 @@ fn advance_to_does_not_allocate() {
     });
     assert_eq!(probe.count_total, 1);
     for sc in scenarios::all() {
-        let mut plant = Plant::new(sc.params.clone()).unwrap();
+        let mut plant = Plant::new(sc.params()).unwrap();
         plant.set_amb_force(1.0, 2.0);
         let info = allocation_counter::measure(|| {
             for i in 1..=300 {

@@ -1,11 +1,12 @@
 //! Every reference scenario shows its documented responses in `orbit_truth`.
 
-use rotor_dynamics::{OrbitClass, Plant, scenarios};
+use fixtures::scenarios;
+use rotor_dynamics::{OrbitClass, Plant, PlantParams};
 
 #[test]
 fn each_scenario_shows_its_expected_responses() {
     for sc in scenarios::all() {
-        let mut plant = Plant::new(sc.params.clone()).unwrap();
+        let mut plant = Plant::new(sc.params()).unwrap();
         let dt = 1e-3;
         let n = (sc.stop_time / dt).round() as usize;
         let mut truth: Vec<(f64, OrbitClass)> = Vec::with_capacity(n);
@@ -33,5 +34,16 @@ fn each_scenario_shows_its_expected_responses() {
                 share * 100.0
             );
         }
+    }
+}
+
+#[test]
+fn every_scenario_is_a_valid_plant_for_its_identifier_clearance() {
+    for sc in scenarios::all() {
+        let params: PlantParams = sc.params();
+        params
+            .validate()
+            .unwrap_or_else(|e| panic!("{}: {e}", sc.name));
+        assert_eq!(sc.identifier_clearance, params.clearance, "{}", sc.name);
     }
 }

@@ -1,6 +1,6 @@
 use super::*;
-use crate::synth::{self, Rng, Signal};
 use core::f64::consts::TAU;
+use fixtures::synth::{self, Rng, Signal};
 
 const C: f64 = 0.25e-3;
 const FS: f64 = 10e3;

@@ -90,16 +90,14 @@ impl FmuModel for RotorTdb {
         })
     }
 
-    /// A deserialized plant must carry valid parameters, the same as the parameter
-    /// variables: altered bytes could otherwise ask for, say, a min_step of 1e-300.
+    /// A deserialized plant (its derived constants rebuilt from its saved parameters) must
+    /// pass the plant's own restore check — valid parameters, a state that fits them — and
+    /// carry the same parameters as the parameter variables: altered bytes could otherwise
+    /// ask for, say, a min_step of 1e-300, or pair a state with other parameters.
     fn check_restored(&self, vars: &Variables) -> Result<(), String> {
-        let p = self.plant.params();
-        p.validate().map_err(|e| e.to_string())?;
-        if *p != params_from(vars)? {
+        self.plant.check_restored().map_err(|e| e.to_string())?;
+        if *self.plant.params() != params_from(vars)? {
             return Err("the plant's parameters differ from the parameter variables".into());
-        }
-        if !self.plant.settings_are_consistent() {
-            return Err("the plant's derived constants do not follow from its parameters".into());
         }
         Ok(())
     }

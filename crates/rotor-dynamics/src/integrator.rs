@@ -1,14 +1,30 @@
-//! Dormand–Prince 5(4) embedded Runge–Kutta step (FSAL) and its error norm.
+//! The Dormand–Prince 5(4) stepper: an embedded explicit Runge–Kutta pair whose last stage is
+//! the first stage of the next step (FSAL), with the PI step-size controller of Hairer and
+//! Wanner's DOPRI5 code; `docs/model.md`, section "Integration".
 //!
-//! The step controller (in [`crate::Plant::advance_to`]) is the PI controller of Hairer &
-//! Wanner (exponents 0.7/5 and 0.4/5, safety 0.9, growth limited to [0.2, 5], no growth
-//! right after a rejection). The error norm is the maximum over the components of
+//! [`Stepper`] owns the integration state (time, continuous state) and everything the step
+//! control remembers (proposed step, previous error, whether the last try was rejected, the
+//! stages). [`Stepper::step`] tries one step towards a stop time and says what happened: the
+//! step was accepted (and whether it landed on the stop time) or rejected and will be retried
+//! smaller; a step the error control wants below `min_step`, a state that is not finite and a
+//! mass matrix that cannot be inverted are errors. The plant ([`crate::Plant`]) calls it in a
+//! loop and adds what is its own: the stop times of known events, the step limits of the
+//! contact, the orbit-truth bookkeeping of every accepted step and the step budget.
+//!
+//! The error norm is the maximum over the components of
 //! `|err_i| / (atol_i + rtol · max(|y_i|, |y_new_i|))` with the per-component absolute
-//! tolerances of [`abs_tolerances`].
+//! tolerances of [`Tolerances::new`]; a step is accepted when it is at most 1.
+//!
+//! After an accepted step the stages `k1 … k7` of that step stay in the stepper until the next
+//! call (the first stage of the next step is copied from `k7` only then): Dormand and Prince's
+//! continuous extension needs exactly these to interpolate inside the step.
 
-use crate::model::{ContactState, Model, N, State};
-use crate::model::{Discrete, ITH, ITI, ITR, IVX, IVXH, IVY, IVYH, IW, IWI, IX, IXH, IY, IYH};
+use serde::{Deserialize, Serialize};
 
+use crate::model::{ContactState, Discrete, Model, N, SingularMassMatrix, State};
+use crate::model::{ITH, ITI, ITR, IVX, IVXH, IVY, IVYH, IW, IWI, IX, IXH, IY, IYH};
+
+// Butcher tableau of Dormand & Prince (1980).
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
 const C4: f64 = 4.0 / 5.0;
@@ -41,74 +57,377 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
-/// Result of one trial step.
-pub(crate) struct Trial {
-    pub y: State,
-    /// f(t + h, y_new): the next step's first stage (FSAL).
-    pub k7: State,
-    /// Estimated local error vector.
-    pub err: State,
-    /// Contact at the new state.
-    pub contact: ContactState,
+// Step-size control.
+/// Safety factor on the step size the error estimate predicts.
+const SAFETY: f64 = 0.9;
+/// The local error of the embedded 4th-order solution scales as `h⁵`: the step size goes with
+/// the error norm to the power `−ERROR_EXPONENT`.
+const ERROR_EXPONENT: f64 = 0.2;
+/// PI controller: exponent on the error norm of the previous accepted step.
+const BETA: f64 = 0.04;
+/// PI controller: exponent on the error norm of this step.
+const ALPHA: f64 = ERROR_EXPONENT - BETA * 0.75;
+/// After an accepted step the next one is at most `MAX_GROWTH` times longer …
+const MAX_GROWTH: f64 = 5.0;
+/// … and at most `MAX_SHRINK` times shorter.
+const MAX_SHRINK: f64 = 10.0;
+/// After a step rejected for its error, the retry is `SAFETY · err^(−ERROR_EXPONENT)` times
+/// the step, within `[REJECT_FACTOR_MIN, REJECT_FACTOR_MAX]`.
+const REJECT_FACTOR_MIN: f64 = 0.1;
+const REJECT_FACTOR_MAX: f64 = 0.9;
+/// The retry factor when the error estimate is not finite.
+const NON_FINITE_FACTOR: f64 = 0.1;
+/// The error norm the controller uses at least (an exact step would ask for an infinite one).
+const ERROR_FLOOR: f64 = 1e-10;
+/// The remembered error norm is at least this, and starts at it.
+const ERROR_MEMORY_FLOOR: f64 = 1e-4;
+/// A step that would end within this relative distance of the stop time ends on it.
+const LANDING_TOLERANCE: f64 = 1e-9;
+
+/// Number of stages (the seventh is the first of the next step).
+const STAGES: usize = 7;
+
+/// Integrator statistics.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StepStats {
+    /// Accepted steps since the start.
+    pub accepted: u64,
+    /// Rejected steps since the start.
+    pub rejected: u64,
 }
 
-/// One Dormand–Prince step of size `h` from `y` with `k1 = f(y)`. The right-hand side is
-/// autonomous given the discrete inputs `d`. Six new evaluations, no allocation.
-#[inline]
-pub(crate) fn dopri_step(model: &Model, d: &Discrete, y: &State, k1: &State, h: f64) -> Trial {
-    let k2 = model.rhs(&(y + k1 * (h * A21)), d);
-    let k3 = model.rhs(&(y + (k1 * A31 + k2 * A32) * h), d);
-    let k4 = model.rhs(&(y + (k1 * A41 + k2 * A42 + k3 * A43) * h), d);
-    let k5 = model.rhs(&(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h), d);
-    let k6 = model.rhs(
-        &(y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
-        d,
-    );
-    let y_new = y + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
-    let (k7, contact) = model.rhs_and_contact(&y_new, d);
-    let err = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
-    let _ = (C2, C3, C4, C5); // nodes, documented; the system is autonomous
-    Trial {
-        y: y_new,
-        k7,
-        err,
-        contact,
-    }
+/// What the error norm is measured against, fixed for a plant.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Tolerances {
+    /// Per-component absolute tolerances.
+    atol: State,
+    /// Relative tolerance.
+    rtol: f64,
+    /// Smallest step the error control may ask for \[s\].
+    min_step: f64,
 }
 
-/// Per-component absolute tolerances derived from `abs_tol` \[m\]:
-/// displacements `abs_tol`; velocities `abs_tol · ω_c` (ω_c the contact natural frequency);
-/// rotor angle `abs_tol / r`; spin speeds `abs_tol · ω_c / r`; temperatures 1e-6 K per nm of
-/// `abs_tol` (1e-3 K at the default).
-pub(crate) fn abs_tolerances(model: &Model, abs_tol: f64) -> State {
-    let wc = model.contact_frequency();
-    let mut a = State::zeros();
-    for i in [IX, IY, IXH, IYH] {
-        a[i] = abs_tol;
-    }
-    for i in [IVX, IVY, IVXH, IVYH] {
-        a[i] = abs_tol * wc;
-    }
-    a[ITH] = abs_tol / model.r;
-    a[IW] = abs_tol * wc / model.r;
-    a[IWI] = abs_tol * wc / model.r;
-    a[ITI] = abs_tol * 1e6;
-    a[ITR] = abs_tol * 1e6;
-    a
-}
-
-/// Scaled maximum error norm of a trial step (≤ 1 accepts).
-#[inline]
-pub(crate) fn error_norm(y0: &State, t: &Trial, atol: &State, rtol: f64) -> f64 {
-    let mut e = 0.0f64;
-    for i in 0..N {
-        let sc = atol[i] + rtol * y0[i].abs().max(t.y[i].abs());
-        let q = t.err[i].abs() / sc;
-        if q > e || q.is_nan() {
-            e = q;
+impl Tolerances {
+    /// Per-component absolute tolerances derived from `abs_tol` \[m\]: displacements
+    /// `abs_tol`; velocities `abs_tol · ω_c` (ω_c the contact natural frequency); rotor angle
+    /// `abs_tol / r`; spin speeds `abs_tol · ω_c / r`; temperatures 1e-6 K per nm of `abs_tol`
+    /// (1e-3 K at the default).
+    pub fn new(model: &Model, abs_tol: f64, rel_tol: f64, min_step: f64) -> Tolerances {
+        let wc = model.contact_frequency();
+        let mut a = State::zeros();
+        for i in [IX, IY, IXH, IYH] {
+            a[i] = abs_tol;
+        }
+        for i in [IVX, IVY, IVXH, IVYH] {
+            a[i] = abs_tol * wc;
+        }
+        a[ITH] = abs_tol / model.r;
+        a[IW] = abs_tol * wc / model.r;
+        a[IWI] = abs_tol * wc / model.r;
+        a[ITI] = abs_tol * 1e6;
+        a[ITR] = abs_tol * 1e6;
+        Tolerances {
+            atol: a,
+            rtol: rel_tol,
+            min_step,
         }
     }
-    e
+
+    /// Scaled maximum error norm of a step from `y0` to `y1` with error estimate `err`
+    /// (≤ 1 accepts; NaN when the estimate is NaN).
+    #[inline]
+    fn error_norm(&self, y0: &State, y1: &State, err: &State) -> f64 {
+        let mut e = 0.0f64;
+        for i in 0..N {
+            let sc = self.atol[i] + self.rtol * y0[i].abs().max(y1[i].abs());
+            let q = err[i].abs() / sc;
+            if q > e || q.is_nan() {
+                e = q;
+            }
+        }
+        e
+    }
+}
+
+/// Where `f(t, y)` at the current state is.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+enum Fsal {
+    /// Nowhere: the state or the inputs changed since it was evaluated.
+    #[default]
+    Stale,
+    /// In the first stage (after a rejected try).
+    First,
+    /// In the last stage of the accepted step that ended here.
+    Last,
+}
+
+/// What one call of [`Stepper::step`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Step {
+    /// The step was accepted: the state is now at `t0 + h`.
+    Accepted(AcceptedStep),
+    /// The step was rejected; the next call retries with a shorter one.
+    Rejected(Rejection),
+}
+
+/// An accepted step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AcceptedStep {
+    /// Where it started \[s\].
+    pub t0: f64,
+    /// Its length \[s\].
+    pub h: f64,
+    /// It ended exactly on the stop time.
+    pub landed: bool,
+    /// The contact at its end.
+    pub end: ContactState,
+}
+
+/// Why a step was rejected.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Rejection {
+    /// Its error norm was above 1.
+    Error,
+    /// Its error estimate was not finite.
+    NonFiniteError,
+    /// The caller's limit refused it (a step across a change of contact state too long).
+    Limit,
+}
+
+/// Why the stepper cannot go on. The state stays where it was before the failing call.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum StepError {
+    /// After a rejection the error control needs a step `h` below `min_step`.
+    StepSizeUnderflow { h: f64 },
+    /// A rejected try's state was not finite and no shorter step is allowed: component
+    /// `index` was `value`.
+    NonFiniteState { index: usize, value: f64 },
+    /// The right-hand side could not be evaluated.
+    SingularMassMatrix(SingularMassMatrix),
+}
+
+impl From<SingularMassMatrix> for StepError {
+    fn from(e: SingularMassMatrix) -> StepError {
+        StepError::SingularMassMatrix(e)
+    }
+}
+
+/// The integration state and the step-size control. Serialised: time, state, proposed step,
+/// remembered error and the statistics; the stages are recomputed from the state (they are
+/// a function of it and the inputs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Stepper {
+    t: f64,
+    y: State,
+    /// Proposed next step \[s\].
+    h: f64,
+    /// Error norm of the last accepted step (PI controller memory).
+    err_old: f64,
+    stats: StepStats,
+    /// Stages `k1 … k7` of the last step tried.
+    #[serde(skip, default = "no_stages")]
+    k: [State; STAGES],
+    #[serde(skip)]
+    fsal: Fsal,
+    /// The last try was rejected: the next accepted step may not grow.
+    #[serde(skip)]
+    rejected_last: bool,
+}
+
+fn no_stages() -> [State; STAGES] {
+    [State::zeros(); STAGES]
+}
+
+impl Stepper {
+    /// A stepper at `t = 0` in state `y` that tries `h` first.
+    pub fn new(y: State, h: f64) -> Stepper {
+        Stepper {
+            t: 0.0,
+            y,
+            h,
+            err_old: ERROR_MEMORY_FLOOR,
+            stats: StepStats::default(),
+            k: no_stages(),
+            fsal: Fsal::Stale,
+            rejected_last: false,
+        }
+    }
+
+    /// Current time \[s\].
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &State {
+        &self.y
+    }
+
+    /// Proposed next step \[s\].
+    #[cfg(test)]
+    pub fn proposed_step(&self) -> f64 {
+        self.h
+    }
+
+    /// Checks the step control of a decoded stepper: the name, value and expectation of the
+    /// first part that no stepper reaches.
+    pub fn check(&self) -> Result<(), (&'static str, f64, String)> {
+        if !(self.h.is_finite() && self.h > 0.0) {
+            return Err(("proposed step", self.h, "a finite step > 0 s".into()));
+        }
+        if !(self.err_old.is_finite() && self.err_old >= ERROR_MEMORY_FLOOR) {
+            return Err((
+                "previous error norm",
+                self.err_old,
+                format!("a finite value >= {ERROR_MEMORY_FLOOR:e}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Accepted and rejected steps so far.
+    pub fn stats(&self) -> StepStats {
+        self.stats
+    }
+
+    /// Sets state component `i` (a discrete change, such as the race locking).
+    pub fn set_component(&mut self, i: usize, value: f64) {
+        self.y[i] = value;
+        self.fsal = Fsal::Stale;
+    }
+
+    /// The right-hand side changed at the current state (an input changed).
+    pub fn rhs_changed(&mut self) {
+        self.fsal = Fsal::Stale;
+    }
+
+    /// Starts a new run of steps: a rejection at the end of an earlier (failed) run does not
+    /// hold back the first accepted step.
+    pub fn start_run(&mut self) {
+        self.rejected_last = false;
+    }
+
+    /// Tries one step from the current state towards `t_stop`, at most `h_max` long. A step
+    /// the error control accepts is still rejected when `limit(h, &contact_at_its_end)` gives
+    /// a retry step.
+    pub fn step(
+        &mut self,
+        model: &Model,
+        d: &Discrete,
+        tol: &Tolerances,
+        t_stop: f64,
+        h_max: f64,
+        limit: impl FnOnce(f64, &ContactState) -> Option<f64>,
+    ) -> Result<Step, StepError> {
+        match self.fsal {
+            Fsal::Stale => self.k[0] = model.rhs(&self.y, d)?,
+            Fsal::Last => self.k[0] = self.k[STAGES - 1],
+            Fsal::First => {}
+        }
+        self.fsal = Fsal::First;
+        let mut h = self.h.min(h_max);
+        let remaining = t_stop - self.t;
+        let landed = h >= remaining * (1.0 - LANDING_TOLERANCE) || self.t + h >= t_stop;
+        if landed {
+            h = remaining;
+        }
+        let (y_new, end) = self.stages(model, d, h)?;
+        let mut err = tol.error_norm(&self.y, &y_new, &self.error_estimate(h));
+        if !err.is_finite() {
+            err = f64::INFINITY;
+        }
+        let (retry, why) = if err <= 1.0 {
+            match limit(h, &end) {
+                None => {
+                    let t0 = self.t;
+                    self.accept(y_new, h, err, landed.then_some(t_stop));
+                    return Ok(Step::Accepted(AcceptedStep { t0, h, landed, end }));
+                }
+                Some(retry) => (retry, Rejection::Limit),
+            }
+        } else if err.is_finite() {
+            let factor =
+                (SAFETY * err.powf(-ERROR_EXPONENT)).clamp(REJECT_FACTOR_MIN, REJECT_FACTOR_MAX);
+            (h * factor, Rejection::Error)
+        } else {
+            (h * NON_FINITE_FACTOR, Rejection::NonFiniteError)
+        };
+        self.stats.rejected += 1;
+        if retry < tol.min_step {
+            if why == Rejection::NonFiniteError
+                && let Some((index, value)) = first_non_finite(&y_new)
+            {
+                return Err(StepError::NonFiniteState { index, value });
+            }
+            return Err(StepError::StepSizeUnderflow { h: retry });
+        }
+        self.h = retry;
+        self.rejected_last = true;
+        Ok(Step::Rejected(why))
+    }
+
+    /// The stages `k2 … k7` of a step of length `h` (into `self.k`, `k1` at hand), the new
+    /// state and the contact there. Six evaluations, no allocation.
+    #[inline]
+    fn stages(
+        &mut self,
+        model: &Model,
+        d: &Discrete,
+        h: f64,
+    ) -> Result<(State, ContactState), SingularMassMatrix> {
+        let y = &self.y;
+        let k = &mut self.k;
+        k[1] = model.rhs(&(y + k[0] * (h * A21)), d)?;
+        k[2] = model.rhs(&(y + (k[0] * A31 + k[1] * A32) * h), d)?;
+        k[3] = model.rhs(&(y + (k[0] * A41 + k[1] * A42 + k[2] * A43) * h), d)?;
+        k[4] = model.rhs(
+            &(y + (k[0] * A51 + k[1] * A52 + k[2] * A53 + k[3] * A54) * h),
+            d,
+        )?;
+        k[5] = model.rhs(
+            &(y + (k[0] * A61 + k[1] * A62 + k[2] * A63 + k[3] * A64 + k[4] * A65) * h),
+            d,
+        )?;
+        let y_new = y + (k[0] * B1 + k[2] * B3 + k[3] * B4 + k[4] * B5 + k[5] * B6) * h;
+        let (k7, end) = model.rhs_and_contact(&y_new, d)?;
+        k[6] = k7;
+        let _ = (C2, C3, C4, C5); // nodes, documented; the system is autonomous
+        Ok((y_new, end))
+    }
+
+    /// Estimated local error of the step of length `h` whose stages are in `self.k`.
+    #[inline]
+    fn error_estimate(&self, h: f64) -> State {
+        let k = &self.k;
+        (k[0] * E1 + k[2] * E3 + k[3] * E4 + k[4] * E5 + k[5] * E6 + k[6] * E7) * h
+    }
+
+    /// Takes the step to `y_new` (ending on `landing` when given) and chooses the next step.
+    fn accept(&mut self, y_new: State, h: f64, err: f64, landing: Option<f64>) {
+        self.t = landing.unwrap_or(self.t + h);
+        self.y = y_new;
+        self.stats.accepted += 1;
+        let fac = (err.max(ERROR_FLOOR).powf(ALPHA) / self.err_old.powf(BETA) / SAFETY)
+            .clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
+        let mut h_new = h / fac;
+        if self.rejected_last {
+            h_new = h_new.min(h);
+        }
+        self.err_old = err.max(ERROR_MEMORY_FLOOR);
+        // A step clipped to land on the stop time keeps the step the controller had before.
+        self.h = if landing.is_some() {
+            h_new.max(self.h)
+        } else {
+            h_new
+        };
+        self.rejected_last = false;
+        self.fsal = Fsal::Last;
+    }
+}
+
+/// The first component of `y` that is not finite, with its value.
+pub(crate) fn first_non_finite(y: &State) -> Option<(usize, f64)> {
+    y.iter().copied().enumerate().find(|(_, v)| !v.is_finite())
 }
 
 #[cfg(test)]
@@ -135,14 +454,13 @@ mod tests {
         y[ITI] = 293.15;
         y[ITR] = 293.15;
         let run = |h: f64, steps: usize| {
-            let mut y = y;
-            let mut k = m.rhs(&y, &d);
+            let mut s = Stepper::new(y, h);
+            s.k[0] = m.rhs(&y, &d).unwrap();
             for _ in 0..steps {
-                let t = dopri_step(&m, &d, &y, &k, h);
-                y = t.y;
-                k = t.k7;
+                (s.y, _) = s.stages(&m, &d, h).unwrap();
+                s.k[0] = s.k[STAGES - 1];
             }
-            y
+            s.y
         };
         let reference = run(1e-6, 2000);
         let e1 = (run(2e-4, 10)[IX] - reference[IX]).abs();
@@ -152,5 +470,84 @@ mod tests {
             ratio > 20.0 && ratio < 50.0,
             "ratio {ratio}, e1 {e1}, e2 {e2}"
         );
+    }
+
+    /// The reference machine dropped from the centre, its model, inputs and tolerances.
+    fn drop() -> (Model, Discrete, Tolerances, State) {
+        let p = PlantParams::default();
+        let m = Model::new(&p);
+        let d = Discrete {
+            amb_fx: 0.0,
+            amb_fy: 0.0,
+            impact_velocity: p.min_impact_velocity,
+            race_locked: false,
+        };
+        let tol = Tolerances::new(&m, p.abs_tol, p.rel_tol, p.min_step);
+        let mut y = State::zeros();
+        y[IW] = p.initial_speed;
+        y[ITI] = p.initial_race_temperature;
+        y[ITR] = p.initial_rotor_temperature;
+        (m, d, tol, y)
+    }
+
+    #[test]
+    fn an_accepted_step_keeps_its_stages_until_the_next() {
+        let (m, d, tol, y0) = drop();
+        let mut s = Stepper::new(y0, 1e-5);
+        let Ok(Step::Accepted(a)) = s.step(&m, &d, &tol, 1.0, 1e-3, |_, _| None) else {
+            panic!("the first step is accepted");
+        };
+        assert_eq!((a.t0, a.h, a.landed), (0.0, 1e-5, false));
+        assert_eq!(s.time(), 1e-5);
+        assert_eq!(a.end, m.contact(s.state(), &d));
+        // What a continuous extension needs: k1 at the start, k7 at the end, and the stages
+        // that make up the new state.
+        let k = &s.k;
+        assert_eq!(k[0], m.rhs(&y0, &d).unwrap());
+        assert_eq!(k[STAGES - 1], m.rhs(s.state(), &d).unwrap());
+        let y1 = y0 + (k[0] * B1 + k[2] * B3 + k[3] * B4 + k[4] * B5 + k[5] * B6) * a.h;
+        assert_eq!(*s.state(), y1);
+        // The next step starts from k7 (first same as last).
+        let k7 = k[STAGES - 1];
+        s.step(&m, &d, &tol, 1.0, 1e-3, |_, _| None).unwrap();
+        assert_eq!(s.k[0], k7);
+    }
+
+    #[test]
+    fn a_step_lands_on_the_stop_time_and_a_refused_one_is_retried_shorter() {
+        let (m, d, tol, y0) = drop();
+        let mut s = Stepper::new(y0, 1e-5);
+        // A stop within the proposed step: the step ends exactly on it and the proposal is
+        // kept for the next step.
+        let Ok(Step::Accepted(a)) = s.step(&m, &d, &tol, 3e-6, 1e-3, |_, _| None) else {
+            panic!("accepted");
+        };
+        assert!(a.landed);
+        assert_eq!(s.time(), 3e-6);
+        assert!(s.proposed_step() >= 1e-5);
+        // The caller refuses: rejected, nothing moves, the retry is the one asked for.
+        let before = s.clone();
+        let r = s.step(&m, &d, &tol, 1.0, 1e-3, |h, _| Some(0.25 * h));
+        assert_eq!(r, Ok(Step::Rejected(Rejection::Limit)));
+        assert_eq!((s.time(), s.state()), (before.time(), before.state()));
+        let retry = s.proposed_step();
+        assert_eq!(retry, 0.25 * before.proposed_step());
+        assert_eq!(s.stats().rejected, 1);
+        // After a rejection the next accepted step does not grow the step.
+        let Ok(Step::Accepted(b)) = s.step(&m, &d, &tol, 1.0, 1e-3, |_, _| None) else {
+            panic!("accepted");
+        };
+        assert_eq!(b.h, retry);
+        assert!(s.proposed_step() <= retry);
+    }
+
+    #[test]
+    fn a_retry_below_min_step_is_an_error() {
+        let (m, d, mut tol, y0) = drop();
+        tol.min_step = 1e-6;
+        let mut s = Stepper::new(y0, 1e-5);
+        let e = s.step(&m, &d, &tol, 1.0, 1e-3, |h, _| Some(0.05 * h));
+        assert_eq!(e, Err(StepError::StepSizeUnderflow { h: 0.05 * 1e-5 }));
+        assert_eq!(s.time(), 0.0);
     }
 }

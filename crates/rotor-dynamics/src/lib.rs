@@ -1,14 +1,16 @@
 //! RotorTdb plant: a horizontal rigid rotor dropping onto its touchdown bearings (TDB).
 //!
 //! The model is the rotor–TDB thermo-dynamic model of the orbit-identification paper
-//! (`REFERENCE.md` §2): the exact coupled 3-DOF Lagrange equations of the unbalanced rotor,
+//! (`docs/model.md`, section "The plant", with the equations as implemented): the exact
+//! coupled 3-DOF Lagrange equations of the unbalanced rotor,
 //! Hertz contact with Hunt–Crossley hysteretic damping (calibrated to the restitution) against the inner race, which
 //! sits on a support (stiffness and damping in series with the contact), regularised
 //! Coulomb/Stribeck friction on the true slip velocity, the inner race as its own rotational
 //! degree of freedom (inertia, viscous and load-dependent drag, seizing), a lumped thermal
 //! model (race and rotor sleeve nodes) whose growth shrinks the clearance, AMB force input
 //! and optional Gaussian sensor noise. See [`model`] for the equations, [`plant`] for the
-//! integrator treatment of contact, [`truth`] for the orbit-truth rule.
+//! integrator treatment of contact and the saved state, [`truth`] for the orbit-truth rule;
+//! the Dormand–Prince stepper is the private `integrator` module.
 //!
 //! # Stiffness and efficiency choices
 //!
@@ -51,8 +53,10 @@
 //! - [`Plant::advance_to`] hits `t_end` exactly, allocates nothing and may take any
 //!   communication step (it sub-steps internally). A repeated `t_end` is a no-op.
 //! - `Clone` is a complete snapshot (FMU state get/set); `Serialize`/`Deserialize` give the
-//!   serialised FMU state (use a format that round-trips `f64` exactly, e.g. postcard, or
-//!   serde_json with `float_roundtrip`).
+//!   serialised FMU state: the parameters and what evolves, the derived constants rebuilt
+//!   from the parameters when deserialised (use a format that round-trips `f64` exactly,
+//!   e.g. postcard, or serde_json with `float_roundtrip`). A plant deserialised from bytes
+//!   that may have been altered must pass [`Plant::check_restored`] before it is stepped.
 //! - `orbit_truth.code()` is the integer FMU output; `in_contact` is a Boolean output.
 #![forbid(unsafe_code)]
 
@@ -65,5 +69,5 @@ pub mod truth;
 
 pub use orbit_class::OrbitClass;
 pub use params::{ParamError, PlantParams};
-pub use plant::{Outputs, Plant, PlantError, StepStats};
+pub use plant::{Outputs, Plant, PlantError, RestoreError, SNAPSHOT_FORMAT, StepStats};
 pub use truth::WindowStats;

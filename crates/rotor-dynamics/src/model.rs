@@ -1,5 +1,7 @@
 //! The right-hand side of the rotor–TDB equations: rotor (3 DOF), TDB housing on its
-//! support (2 DOF), inner race spin (1 DOF) and the two thermal nodes.
+//! support (2 DOF), inner race spin (1 DOF) and the two thermal nodes. `docs/model.md`,
+//! section "The plant" (subsections "Rotor", "Contact", "Friction", "Inner race", "Support"
+//! and "Thermal"), derives them.
 //!
 //! # Equations
 //!
@@ -21,8 +23,10 @@
 //! `J_c θ̈ = M_cm`; the printed eq. (1) mixes the two forms and has the sign of the gravity
 //! term flipped, which would not conserve energy — the energy test checks our form.) The
 //! 3×3 mass matrix is solved at each evaluation (Cholesky-free closed form through
-//! nalgebra's `Matrix3::try_inverse`, it is symmetric positive definite). With
-//! `constant_speed` the drive holds `θ̈ = 0` and only the first two rows are used.
+//! nalgebra's `Matrix3::try_inverse`). It is symmetric positive definite, its determinant
+//! `m² J_c` does not depend on `θ`; should the inverse still fail (a determinant that
+//! evaluates to zero), the evaluation is an error ([`SingularMassMatrix`]), never a guess.
+//! With `constant_speed` the drive holds `θ̈ = 0` and only the first two rows are used.
 //!
 //! # Contact
 //!
@@ -85,6 +89,20 @@ pub(crate) const ITR: usize = 12;
 /// The thermally shrunk clearance never goes below this fraction of the cold clearance.
 pub const MIN_CLEARANCE_FRACTION: f64 = 0.05;
 
+/// The rotor's 3×3 mass matrix could not be inverted: its determinant, `m² J_c` in exact
+/// arithmetic, evaluated to zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SingularMassMatrix {
+    /// Rotor mass `m` \[kg\].
+    pub mass: f64,
+    /// Unbalance `e` \[m\].
+    pub unbalance: f64,
+    /// Polar moment of inertia about the centre of mass `J_c` \[kg·m²\].
+    pub polar_inertia: f64,
+    /// Rotor angle `θ` the matrix was evaluated at \[rad\].
+    pub rotor_angle: f64,
+}
+
 /// Discrete inputs and memory the right-hand side depends on (constant over a step).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Discrete {
@@ -128,7 +146,7 @@ pub(crate) struct ContactState {
 }
 
 /// Constants derived from the parameters once.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Model {
     pub m: f64,
     pub jc: f64,
@@ -384,21 +402,30 @@ impl Model {
 
     /// Time derivative of the state.
     #[inline]
-    pub fn rhs(&self, y: &State, d: &Discrete) -> State {
+    pub fn rhs(&self, y: &State, d: &Discrete) -> Result<State, SingularMassMatrix> {
         let cs = self.contact(y, d);
         self.rhs_with(y, d, &cs)
     }
 
     /// Time derivative and the contact it was computed with.
     #[inline]
-    pub fn rhs_and_contact(&self, y: &State, d: &Discrete) -> (State, ContactState) {
+    pub fn rhs_and_contact(
+        &self,
+        y: &State,
+        d: &Discrete,
+    ) -> Result<(State, ContactState), SingularMassMatrix> {
         let cs = self.contact(y, d);
-        (self.rhs_with(y, d, &cs), cs)
+        Ok((self.rhs_with(y, d, &cs)?, cs))
     }
 
     /// Time derivative given the already evaluated contact.
     #[inline]
-    pub fn rhs_with(&self, y: &State, d: &Discrete, cs: &ContactState) -> State {
+    fn rhs_with(
+        &self,
+        y: &State,
+        d: &Discrete,
+        cs: &ContactState,
+    ) -> Result<State, SingularMassMatrix> {
         let mut dy = State::zeros();
         let (sa, ca) = (cs.ny, cs.nx);
         // Contact force on the rotor: −F_n n − F_t t, t = (−sin α, cos α).
@@ -437,8 +464,13 @@ impl Model {
                 me * self.e + self.jc,
             );
             let q = Vector3::new(q1, q2, q3);
-            // The mass matrix is SPD (det = m² J_c > 0); the inverse always exists.
-            let acc = mm.try_inverse().unwrap_or(Matrix3::identity()) * q;
+            let inverse = mm.try_inverse().ok_or(SingularMassMatrix {
+                mass: self.m,
+                unbalance: self.e,
+                polar_inertia: self.jc,
+                rotor_angle: th,
+            })?;
+            let acc = inverse * q;
             dy[IVX] = acc[0];
             dy[IVY] = acc[1];
             dy[IW] = acc[2];
@@ -458,7 +490,7 @@ impl Model {
             (self.beta * cs.friction_power + drag_loss - self.gi * (y[ITI] - self.t_amb)) / self.ci;
         dy[ITR] =
             ((1.0 - self.beta) * cs.friction_power - self.gr * (y[ITR] - self.t_amb)) / self.cr;
-        dy
+        Ok(dy)
     }
 
     /// Mechanical energy: rotor kinetic + gravity potential, housing kinetic + support
@@ -525,7 +557,7 @@ mod tests {
             ..Default::default()
         };
         let m = Model::new(&p);
-        let dy = m.rhs(&y0(&p), &disc());
+        let dy = m.rhs(&y0(&p), &disc()).unwrap();
         assert!((dy[IVY] + 9.81).abs() < 1e-12);
         assert!(dy[IVX].abs() < 1e-12);
         assert!(dy[IW].abs() < 1e-12);
@@ -546,7 +578,7 @@ mod tests {
         assert!(cs.normal_force > 0.0);
         // Rotor spins ccw, race at rest: positive slip, friction force positive (opposes).
         assert!(cs.slip_velocity > 0.0 && cs.friction_force > 0.0);
-        let dy = m.rhs(&y, &disc());
+        let dy = m.rhs(&y, &disc()).unwrap();
         assert!(dy[IW] < 0.0, "friction must brake the rotor");
         assert!(dy[IWI] > 0.0, "friction must spin the race up");
     }
@@ -562,7 +594,7 @@ mod tests {
         let m = Model::new(&p);
         let mut y = y0(&p);
         y[ITH] = 0.7;
-        let dy = m.rhs(&y, &disc());
+        let dy = m.rhs(&y, &disc()).unwrap();
         let (s, c) = 0.7f64.sin_cos();
         let w = y[IW];
         let acx = dy[IVX] - p.unbalance * (s * dy[IW] + c * w * w);
@@ -571,5 +603,34 @@ mod tests {
         assert!((acy + p.gravity).abs() < 1e-9, "{acy}");
         // No torque about the centre of mass: the spin stays constant.
         assert!(dy[IW].abs() < 1e-9, "{}", dy[IW]);
+    }
+
+    #[test]
+    fn a_mass_matrix_that_cannot_be_inverted_is_an_error() {
+        // Without polar inertia the determinant m² J_c is zero; with m = 1 kg at θ = 0 it
+        // also evaluates to exactly zero.
+        let p = PlantParams {
+            rotor_mass: 1.0,
+            unbalance: 1e-4,
+            rotor_polar_inertia: 0.0,
+            ..Default::default()
+        };
+        let m = Model::new(&p);
+        let y = y0(&p);
+        assert_eq!(
+            m.rhs(&y, &disc()),
+            Err(SingularMassMatrix {
+                mass: 1.0,
+                unbalance: 1e-4,
+                polar_inertia: 0.0,
+                rotor_angle: 0.0,
+            })
+        );
+        // A constant speed drive does not use the third row: nothing to invert.
+        let driven = Model::new(&PlantParams {
+            constant_speed: true,
+            ..p
+        });
+        assert!(driven.rhs(&y, &disc()).is_ok());
     }
 }

@@ -13,8 +13,8 @@ use serde::{Deserialize, Serialize};
 /// with 25 mm journals in ball-bearing touchdown bearings with 0.25 mm radial clearance,
 /// dropped at 200 Hz (12 000 r/min). It resembles the laboratory AMB touchdown test rigs
 /// (tens of kilograms, 10 000–30 000 r/min) that are built as scaled stand-ins for
-/// machines such as the HTR-10 helium blower rotor (≈ 240 kg, 5400 r/min); its numbers are
-/// those of `REFERENCE.md` §2 "orientation of magnitudes".
+/// machines such as the HTR-10 helium blower rotor (≈ 240 kg, 5400 r/min); `docs/model.md`,
+/// section "The plant", gives the model these parameters enter.
 ///
 /// Ranges in the field documentation are what [`PlantParams::validate`] accepts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,5 +1,6 @@
-//! The plant: settings (parameters and derived constants) and state, stepped exactly to the
-//! communication points by the adaptive Dormand–Prince integrator.
+//! The plant: settings (the parameters and what is derived from them) and state (what
+//! evolves), stepped exactly to the communication points by the Dormand–Prince stepper of
+//! [`crate::integrator`]; `docs/model.md`, section "Integration".
 //!
 //! # Contact onset and loss
 //!
@@ -16,18 +17,56 @@
 //! clipped to end there, the race is locked (ω_i = 0) and the FSAL stage is recomputed.
 //! The step is also limited so the contact angle moves less than 1.5 rad per step, which
 //! keeps the unwrapping of the angle for the orbit truth unambiguous.
+//!
+//! # Saved state
+//!
+//! A plant serialises as its format ([`SNAPSHOT_FORMAT`]), its parameters and what evolves:
+//! time, continuous state, step-size control, discrete memory (AMB forces, impact velocity,
+//! race lock), the unwrapped contact angle, the truth window's bins, the noise generator and
+//! the current noise draws. Everything derived from the parameters (model constants,
+//! tolerances, step limits, the truth rule) is rebuilt from them when it is deserialised,
+//! and the first stage of the next step is evaluated again from the state, so a restored
+//! plant continues bit for bit. The parameters come with the state, so a state always meets
+//! the parameters it evolved under; bytes altered on the way may still pair them wrongly or
+//! carry invalid values, which [`Plant::check_restored`] refuses (see there). `Clone` copies
+//! everything, derived constants included.
 
+use core::f64::consts::TAU;
 use core::fmt;
 
 use orbit_class::OrbitClass;
 use serde::{Deserialize, Serialize};
 
-use crate::integrator::{Trial, abs_tolerances, dopri_step, error_norm};
+pub use crate::integrator::StepStats;
+use crate::integrator::{AcceptedStep, Step, StepError, Stepper, Tolerances, first_non_finite};
 use crate::model::{ContactState, Discrete, ITH, ITI, ITR, IVX, IVY, IW, IWI, IX, IXH, IY, IYH};
-use crate::model::{Model, State};
+use crate::model::{Model, N, State};
 use crate::params::{ParamError, PlantParams};
 use crate::rng::NoiseRng;
-use crate::truth::{TruthWindow, WindowStats};
+use crate::truth::{TruthRule, TruthWindow, WindowStats};
+
+/// Serialisation format version of [`Plant`]. 2: derived constants are no longer saved.
+pub const SNAPSHOT_FORMAT: u32 = 2;
+
+/// Steps per shortest contact period allowed across a change of contact state.
+const STEPS_PER_CONTACT_PERIOD: f64 = 50.0;
+/// A step across a change of contact state may exceed `h_switch` by this factor (rounding).
+const SWITCH_SLACK: f64 = 1.000001;
+/// A step refused across a change of contact state is retried at most this fraction as long
+/// (and at most `h_switch`).
+const SWITCH_RETRY_FRACTION: f64 = 0.5;
+/// The first step is this fraction of `h_switch` …
+const FIRST_STEP_FRACTION: f64 = 0.1;
+/// … and at most this long \[s\].
+const FIRST_STEP_MAX: f64 = 1e-5;
+/// Largest change of the contact angle in one step \[rad\].
+const MAX_ANGLE_STEP: f64 = 1.5;
+/// Distance from the race centre below which the contact angle is not tracked, as a fraction
+/// of the effective clearance.
+const ANGLE_TRACK_FRACTION: f64 = 0.3;
+/// A communication time this much (relative, at least 1 s absolute) before the plant's time is
+/// the same time rounded by the master.
+const TIME_ROUNDING: f64 = 1e-12;
 
 /// Everything the plant reports at the current time. A pure read of the state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,6 +150,15 @@ pub enum PlantError {
     },
     /// More than `max_steps` steps in one call.
     TooManySteps { t: f64, t_end: f64, max_steps: u32 },
+    /// The rotor's mass matrix (mass `m`, unbalance `e`, polar inertia `J_c`) could not be
+    /// inverted at rotor angle `rotor_angle`.
+    SingularMassMatrix {
+        t: f64,
+        rotor_angle: f64,
+        rotor_mass: f64,
+        unbalance: f64,
+        rotor_polar_inertia: f64,
+    },
 }
 
 impl fmt::Display for PlantError {
@@ -143,142 +191,241 @@ impl fmt::Display for PlantError {
                 f,
                 "stopped at t = {t} s before t_end = {t_end} s: more than max_steps = {max_steps} integrator steps in one call"
             ),
+            PlantError::SingularMassMatrix {
+                t,
+                rotor_angle,
+                rotor_mass,
+                unbalance,
+                rotor_polar_inertia,
+            } => write!(
+                f,
+                "at t = {t} s the rotor's mass matrix (rotor_mass = {rotor_mass} kg, unbalance = {unbalance} m, rotor_polar_inertia = {rotor_polar_inertia} kg·m², rotor angle {rotor_angle} rad) is singular: its determinant evaluated to 0, expected rotor_mass² · rotor_polar_inertia > 0"
+            ),
         }
     }
 }
 
 impl std::error::Error for PlantError {}
 
-/// Integrator statistics.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct StepStats {
-    /// Accepted steps since the start.
-    pub accepted: u64,
-    /// Rejected steps since the start.
-    pub rejected: u64,
+/// Why a plant decoded from bytes is refused by [`Plant::check_restored`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum RestoreError {
+    /// A parameter is invalid.
+    Params(ParamError),
+    /// A part of the state no plant with these parameters reaches.
+    State {
+        /// The part of the state.
+        name: &'static str,
+        /// The value that arrived.
+        value: f64,
+        /// What was expected.
+        expected: String,
+    },
 }
 
-/// Fixed settings: parameters and what is derived from them.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+impl fmt::Display for RestoreError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RestoreError::Params(e) => e.fmt(f),
+            RestoreError::State {
+                name,
+                value,
+                expected,
+            } => write!(
+                f,
+                "restored plant state `{name}` = {value} does not fit the plant's parameters: expected {expected}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for RestoreError {}
+
+/// Fixed settings: the parameters and what is derived from them.
+#[derive(Debug, Clone, PartialEq)]
 struct Settings {
     params: PlantParams,
     model: Model,
-    atol: State,
+    tolerances: Tolerances,
     /// Largest step allowed across a change of contact state \[s\].
     h_switch: f64,
+    truth: TruthRule,
 }
 
-/// The evolving state: continuous states, discrete memory, integrator memory, truth window,
-/// noise generator.
+impl Settings {
+    /// Everything derived from the parameters (which are not validated here).
+    fn derive(params: PlantParams) -> Settings {
+        let model = Model::new(&params);
+        let tolerances = Tolerances::new(&model, params.abs_tol, params.rel_tol, params.min_step);
+        let t_rotor = TAU / model.contact_frequency();
+        let t_housing = if model.rigid_support {
+            f64::INFINITY
+        } else {
+            let kc = model.series_stiffness();
+            TAU * (model.mh / (model.ks + kc)).sqrt()
+        };
+        let h_switch = (t_rotor.min(t_housing) / STEPS_PER_CONTACT_PERIOD).min(params.max_step);
+        let truth = TruthRule::new(
+            params.truth_window,
+            params.truth_duty_threshold,
+            params.truth_whirl_turns,
+        );
+        Settings {
+            params,
+            model,
+            tolerances,
+            h_switch,
+            truth,
+        }
+    }
+
+    /// The retry step when a step of length `h` from contact `start` to contact `end` is too
+    /// long for a change of contact state; `None` when it may be taken.
+    #[inline]
+    fn switch_limit(&self, start: &ContactState, end: &ContactState, h: f64) -> Option<f64> {
+        (start.in_contact != end.in_contact && h > self.h_switch * SWITCH_SLACK)
+            .then(|| self.h_switch.min(h * SWITCH_RETRY_FRACTION))
+    }
+}
+
+/// The contact angle unwrapped across ±π (for the truth's angle span and travel), followed
+/// while the rotor is far enough from the race centre for the angle to mean something.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+struct ContactAngle {
+    /// Unwrapped angle \[rad\].
+    unwrapped: f64,
+    /// The raw angle it was last updated from \[rad\].
+    raw: f64,
+    /// Tracked now.
+    valid: bool,
+}
+
+impl ContactAngle {
+    /// Follows the angle to contact `cs`: unwrapped from the last one while tracked, seeded
+    /// afresh when tracking starts again.
+    fn follow(&mut self, cs: &ContactState) {
+        if cs.distance > ANGLE_TRACK_FRACTION * cs.effective_clearance {
+            if self.valid {
+                let mut da = cs.angle() - self.raw;
+                da -= TAU * (da / TAU).round();
+                self.unwrapped += da;
+            } else {
+                self.unwrapped = cs.angle();
+            }
+            self.raw = cs.angle();
+            self.valid = true;
+        } else {
+            self.valid = false;
+        }
+    }
+}
+
+/// What evolves: the stepper (time, continuous state, step control), discrete memory, the
+/// contact angle, the truth window, the noise generator and the current noise draws.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct PlantState {
-    t: f64,
-    y: State,
-    /// f(y) at the current state (FSAL), valid if `k1_valid`.
-    k1: State,
-    k1_valid: bool,
-    /// Proposed next step \[s\].
-    h: f64,
-    /// Error norm of the last accepted step (PI controller memory).
-    err_old: f64,
+    stepper: Stepper,
     disc: Discrete,
-    /// Unwrapped contact angle \[rad\] and the raw angle it was last updated from.
-    unwrapped_angle: f64,
-    raw_angle: f64,
-    angle_valid: bool,
+    angle: ContactAngle,
     truth: TruthWindow,
     rng: NoiseRng,
     noise_x: f64,
     noise_y: f64,
-    stats: StepStats,
 }
 
-/// The rotor–TDB plant. `Clone` is a complete snapshot (settings and state).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The rotor–TDB plant. `Clone` is a complete snapshot; serde gives the saved state (see the
+/// module documentation).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Plant {
     settings: Settings,
     state: PlantState,
 }
 
-/// Distance from the race centre below which the contact angle is not tracked, as a fraction
-/// of the effective clearance.
-const ANGLE_TRACK_FRACTION: f64 = 0.3;
+#[derive(Serialize)]
+struct SavedRef<'a> {
+    format: u32,
+    params: &'a PlantParams,
+    state: &'a PlantState,
+}
+
+#[derive(Deserialize)]
+struct Saved {
+    format: u32,
+    params: PlantParams,
+    state: PlantState,
+}
+
+impl Serialize for Plant {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        SavedRef {
+            format: SNAPSHOT_FORMAT,
+            params: &self.settings.params,
+            state: &self.state,
+        }
+        .serialize(serializer)
+    }
+}
+
+/// Decodes the saved state and rebuilds the derived constants from the saved parameters,
+/// without validating them: see [`Plant::check_restored`].
+impl<'de> Deserialize<'de> for Plant {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let saved = Saved::deserialize(deserializer)?;
+        if saved.format != SNAPSHOT_FORMAT {
+            return Err(serde::de::Error::custom(format!(
+                "plant snapshot format {} is not supported, expected {SNAPSHOT_FORMAT}",
+                saved.format
+            )));
+        }
+        Ok(Plant {
+            settings: Settings::derive(saved.params),
+            state: saved.state,
+        })
+    }
+}
 
 impl Plant {
     /// Validates the parameters and sets the plant to its initial state at t = 0.
     pub fn new(params: PlantParams) -> Result<Plant, ParamError> {
         params.validate()?;
-        let model = Model::new(&params);
-        let atol = abs_tolerances(&model, params.abs_tol);
-        let t_rotor = core::f64::consts::TAU / model.contact_frequency();
-        let t_housing = if model.rigid_support {
-            f64::INFINITY
-        } else {
-            let kc = model.series_stiffness();
-            core::f64::consts::TAU * (model.mh / (model.ks + kc)).sqrt()
-        };
-        let h_switch = (t_rotor.min(t_housing) / 50.0).min(params.max_step);
+        let settings = Settings::derive(params);
+        let p = &settings.params;
+        let race_locked = p.race_seized || p.race_seize_time == 0.0;
         let mut y = State::zeros();
-        y[IX] = params.initial_x;
-        y[IY] = params.initial_y;
-        y[ITH] = params.initial_rotor_angle;
-        y[IVX] = params.initial_vx;
-        y[IVY] = params.initial_vy;
-        y[IW] = params.initial_speed;
-        y[IWI] = if params.race_seized {
+        y[IX] = p.initial_x;
+        y[IY] = p.initial_y;
+        y[ITH] = p.initial_rotor_angle;
+        y[IVX] = p.initial_vx;
+        y[IVY] = p.initial_vy;
+        y[IW] = p.initial_speed;
+        y[IWI] = if race_locked {
             0.0
         } else {
-            params.initial_race_speed
+            p.initial_race_speed
         };
-        y[ITI] = params.initial_race_temperature;
-        y[ITR] = params.initial_rotor_temperature;
+        y[ITI] = p.initial_race_temperature;
+        y[ITR] = p.initial_rotor_temperature;
         let disc = Discrete {
             amb_fx: 0.0,
             amb_fy: 0.0,
-            impact_velocity: params.min_impact_velocity,
-            race_locked: params.race_seized || params.race_seize_time == 0.0,
+            impact_velocity: p.min_impact_velocity,
+            race_locked,
         };
-        let truth = TruthWindow::new(
-            params.truth_window,
-            params.truth_duty_threshold,
-            params.truth_whirl_turns,
-        );
-        let mut rng = NoiseRng::new(params.noise_seed);
+        let mut rng = NoiseRng::new(p.noise_seed);
         let (nx, ny) = rng.normal_pair();
-        let h0 = (h_switch * 0.1).min(1e-5);
-        let mut plant = Plant {
-            settings: Settings {
-                params,
-                model,
-                atol,
-                h_switch,
-            },
-            state: PlantState {
-                t: 0.0,
-                y,
-                k1: State::zeros(),
-                k1_valid: false,
-                h: h0,
-                err_old: 1e-4,
-                disc,
-                unwrapped_angle: 0.0,
-                raw_angle: 0.0,
-                angle_valid: false,
-                truth,
-                rng,
-                noise_x: 0.0,
-                noise_y: 0.0,
-                stats: StepStats::default(),
-            },
+        let mut angle = ContactAngle::default();
+        angle.follow(&settings.model.contact(&y, &disc));
+        let h0 = (settings.h_switch * FIRST_STEP_FRACTION).min(FIRST_STEP_MAX);
+        let state = PlantState {
+            stepper: Stepper::new(y, h0),
+            disc,
+            angle,
+            truth: TruthWindow::new(),
+            rng,
+            noise_x: p.sensor_noise_std * nx,
+            noise_y: p.sensor_noise_std * ny,
         };
-        if plant.state.disc.race_locked {
-            plant.state.y[IWI] = 0.0;
-        }
-        let std = plant.settings.params.sensor_noise_std;
-        plant.state.noise_x = std * nx;
-        plant.state.noise_y = std * ny;
-        plant.update_angle();
-        Ok(plant)
+        Ok(Plant { settings, state })
     }
 
     /// The parameters the plant was built with.
@@ -286,16 +433,92 @@ impl Plant {
         &self.settings.params
     }
 
-    /// Whether the fixed settings — the parameters and everything derived from them — are
-    /// valid and exactly what [`Plant::new`] derives from the parameters. A plant restored from
-    /// altered bytes can fail this; stepping it could then panic or never finish.
-    pub fn settings_are_consistent(&self) -> bool {
-        Plant::new(self.settings.params.clone()).is_ok_and(|fresh| fresh.settings == self.settings)
+    /// Checks a plant decoded from bytes that may have been altered: its parameters must be
+    /// valid, and its state one that a plant with these parameters can be in — finite time
+    /// ≥ 0, state, noise draws and contact angle; a positive finite proposed step; an impact
+    /// velocity not below `min_impact_velocity`; the race locked exactly when the parameters
+    /// have it seized (locked from the start, or at `race_seize_time` once that has passed)
+    /// and then not turning; the truth window not ahead of the time. A plant that passes steps
+    /// as one built by [`Plant::new`] would from the same state: errors are reported, nothing
+    /// panics or runs without end. What it cannot tell (a state altered to other plausible
+    /// values) is taken as the state it is.
+    pub fn check_restored(&self) -> Result<(), RestoreError> {
+        let p = &self.settings.params;
+        p.validate().map_err(RestoreError::Params)?;
+        let s = &self.state;
+        let t = s.stepper.time();
+        let y = s.stepper.state();
+        let refuse = |name: &'static str, value: f64, expected: String| {
+            Err(RestoreError::State {
+                name,
+                value,
+                expected,
+            })
+        };
+        if !(t.is_finite() && t >= 0.0) {
+            return refuse("t", t, "a finite time >= 0 s".into());
+        }
+        if let Some((i, v)) = first_non_finite(y) {
+            return refuse(STATE_NAMES[i], v, "a finite value".into());
+        }
+        s.stepper
+            .check()
+            .or_else(|(name, value, expected)| refuse(name, value, expected))?;
+        for (name, v) in [
+            ("noise_x", s.noise_x),
+            ("noise_y", s.noise_y),
+            ("unwrapped contact angle", s.angle.unwrapped),
+            ("raw contact angle", s.angle.raw),
+        ] {
+            if !v.is_finite() {
+                return refuse(name, v, "a finite value".into());
+            }
+        }
+        let v = s.disc.impact_velocity;
+        if !(v.is_finite() && v >= p.min_impact_velocity) {
+            return refuse(
+                "impact velocity",
+                v,
+                format!(
+                    "a finite velocity >= min_impact_velocity = {} m/s",
+                    p.min_impact_velocity
+                ),
+            );
+        }
+        let locked_from_start = p.race_seized || p.race_seize_time == 0.0;
+        let locked = f64::from(u8::from(s.disc.race_locked));
+        if locked_from_start && !s.disc.race_locked {
+            return refuse(
+                "race locked",
+                locked,
+                "1 (locked): the race is seized from the start".into(),
+            );
+        }
+        if s.disc.race_locked && !locked_from_start && t < p.race_seize_time {
+            return refuse(
+                "race locked",
+                locked,
+                format!(
+                    "0 (free) before race_seize_time = {} s, at t = {t} s",
+                    p.race_seize_time
+                ),
+            );
+        }
+        if s.disc.race_locked && y[IWI] != 0.0 {
+            return refuse(
+                STATE_NAMES[IWI],
+                y[IWI],
+                "0 rad/s: the race is locked".into(),
+            );
+        }
+        s.truth
+            .check(&self.settings.truth, t)
+            .or_else(|(name, value, expected)| refuse(name, value, expected))
     }
 
     /// Current time \[s\].
     pub fn time(&self) -> f64 {
-        self.state.t
+        self.state.stepper.time()
     }
 
     /// Sets the AMB force on the rotor centre \[N\]; it holds until changed.
@@ -303,13 +526,13 @@ impl Plant {
         if fx != self.state.disc.amb_fx || fy != self.state.disc.amb_fy {
             self.state.disc.amb_fx = fx;
             self.state.disc.amb_fy = fy;
-            self.state.k1_valid = false;
+            self.state.stepper.rhs_changed();
         }
     }
 
     /// Integrator statistics.
     pub fn step_stats(&self) -> StepStats {
-        self.state.stats
+        self.state.stepper.stats()
     }
 
     /// Statistics of the orbit-truth window.
@@ -322,7 +545,7 @@ impl Plant {
     pub fn mechanical_energy(&self) -> f64 {
         self.settings
             .model
-            .mechanical_energy(&self.state.y, &self.state.disc)
+            .mechanical_energy(self.state.stepper.state(), &self.state.disc)
     }
 
     /// Whether the inner race is locked now.
@@ -331,25 +554,41 @@ impl Plant {
     }
 
     fn contact_now(&self) -> ContactState {
-        self.settings.model.contact(&self.state.y, &self.state.disc)
+        self.settings
+            .model
+            .contact(self.state.stepper.state(), &self.state.disc)
     }
 
-    /// Re-seeds the unwrapped contact angle from the current state.
-    fn update_angle(&mut self) {
-        let cs = self.contact_now();
-        if cs.distance > ANGLE_TRACK_FRACTION * cs.effective_clearance {
-            self.state.unwrapped_angle = cs.angle();
-            self.state.raw_angle = cs.angle();
-            self.state.angle_valid = true;
-        } else {
-            self.state.angle_valid = false;
-        }
+    /// Whether the race seizes now: it is free and `race_seize_time` (> 0) has come.
+    fn seizure_due(&self) -> bool {
+        let seize_time = self.settings.params.race_seize_time;
+        !self.state.disc.race_locked && seize_time > 0.0 && self.time() >= seize_time
     }
 
     fn lock_race(&mut self) {
         self.state.disc.race_locked = true;
-        self.state.y[IWI] = 0.0;
-        self.state.k1_valid = false;
+        self.state.stepper.set_component(IWI, 0.0);
+    }
+
+    /// Where the next step must stop: `t_end`, or the seizure if it comes first.
+    fn stop_time(&self, t_end: f64) -> f64 {
+        let seize_time = self.settings.params.race_seize_time;
+        if !self.state.disc.race_locked && seize_time > self.time() && seize_time < t_end {
+            seize_time
+        } else {
+            t_end
+        }
+    }
+
+    /// The longest next step from contact `start`: `max_step`, and short enough that the
+    /// tracked contact angle moves at most `MAX_ANGLE_STEP`.
+    fn step_cap(&self, start: &ContactState) -> f64 {
+        let max_step = self.settings.params.max_step;
+        if self.state.angle.valid && start.angle_rate != 0.0 {
+            max_step.min(MAX_ANGLE_STEP / start.angle_rate.abs())
+        } else {
+            max_step
+        }
     }
 
     /// Integrates exactly to `t_end` \[s\] and draws the sensor noise for the new time.
@@ -360,10 +599,10 @@ impl Plant {
         if !t_end.is_finite() {
             return Err(PlantError::NonFiniteTime { t_end });
         }
-        let t0 = self.state.t;
+        let t0 = self.time();
         if t_end < t0 {
             // Accept a master's rounding of the same communication point.
-            if t0 - t_end <= 1e-12 * t0.abs().max(1.0) {
+            if t0 - t_end <= TIME_ROUNDING * t0.abs().max(1.0) {
                 return Ok(());
             }
             return Err(PlantError::TimeBackwards { t: t0, t_end });
@@ -387,140 +626,106 @@ impl Plant {
         Ok(())
     }
 
+    /// Steps to `t_end`: locks the race when its seizure comes (stopping a step there), keeps
+    /// the impact velocity of the damping law, limits the steps (contact angle, change of
+    /// contact state) and records every accepted step in the truth window.
     fn integrate(&mut self, t_end: f64) -> Result<(), PlantError> {
-        let p = &self.settings.params;
-        let (rtol, max_step, min_step, max_steps) =
-            (p.rel_tol, p.max_step, p.min_step, p.max_steps);
-        let seize_time = p.race_seize_time;
-        let v_min = p.min_impact_velocity;
-        let h_switch = self.settings.h_switch;
+        let max_steps = self.settings.params.max_steps;
         let mut steps: u32 = 0;
-        let mut rejected_last = false;
-        let mut cs0 = self.contact_now();
-        while self.state.t < t_end {
-            // Known-time event: the race seizes.
-            if !self.state.disc.race_locked && seize_time > 0.0 && self.state.t >= seize_time {
+        let mut start = self.contact_now();
+        self.state.stepper.start_run();
+        while self.time() < t_end {
+            if self.seizure_due() {
                 self.lock_race();
-                cs0 = self.contact_now();
+                start = self.contact_now();
             }
-            let mut t_stop = t_end;
-            if !self.state.disc.race_locked && seize_time > self.state.t && seize_time < t_end {
-                t_stop = seize_time;
+            if !start.in_contact {
+                self.state.disc.impact_velocity = start
+                    .normal_velocity
+                    .max(self.settings.params.min_impact_velocity);
             }
-            let model = &self.settings.model;
-            if !cs0.in_contact {
-                self.state.disc.impact_velocity = cs0.normal_velocity.max(v_min);
-            }
-            if !self.state.k1_valid {
-                self.state.k1 = model.rhs_with(&self.state.y, &self.state.disc, &cs0);
-                self.state.k1_valid = true;
-            }
-            let mut h = self.state.h.min(max_step);
-            if self.state.angle_valid && cs0.angle_rate != 0.0 {
-                h = h.min(1.5 / cs0.angle_rate.abs());
-            }
-            let remaining = t_stop - self.state.t;
-            let last = h >= remaining * (1.0 - 1e-9) || self.state.t + h >= t_stop;
-            if last {
-                h = remaining;
-            }
-            let trial: Trial =
-                dopri_step(model, &self.state.disc, &self.state.y, &self.state.k1, h);
-            let mut err = error_norm(&self.state.y, &trial, &self.settings.atol, rtol);
-            if !err.is_finite() {
-                err = f64::INFINITY;
-            }
-            let cs1 = trial.contact;
-            let switch = cs0.in_contact != cs1.in_contact;
+            let (t_stop, h_max) = (self.stop_time(t_end), self.step_cap(&start));
+            let settings = &self.settings;
+            let step = self
+                .state
+                .stepper
+                .step(
+                    &settings.model,
+                    &self.state.disc,
+                    &settings.tolerances,
+                    t_stop,
+                    h_max,
+                    |h, end| settings.switch_limit(&start, end, h),
+                )
+                .map_err(|e| self.step_error(e))?;
             steps += 1;
-            if err <= 1.0 && !(switch && h > h_switch * 1.000001) {
-                // Accept.
-                let t_new = if last { t_stop } else { self.state.t + h };
-                let contact_dt = h * 0.5 * (cs0.in_contact as u8 + cs1.in_contact as u8) as f64;
-                // Unwrap the contact angle.
-                if cs1.distance > ANGLE_TRACK_FRACTION * cs1.effective_clearance {
-                    if self.state.angle_valid {
-                        let mut da = cs1.angle() - self.state.raw_angle;
-                        da -= core::f64::consts::TAU * (da / core::f64::consts::TAU).round();
-                        self.state.unwrapped_angle += da;
-                    } else {
-                        self.state.unwrapped_angle = cs1.angle();
-                    }
-                    self.state.raw_angle = cs1.angle();
-                    self.state.angle_valid = true;
-                } else {
-                    self.state.angle_valid = false;
-                }
-                let angle = cs1.in_contact.then_some(self.state.unwrapped_angle);
-                self.state
-                    .truth
-                    .record(self.state.t + 0.5 * h, h, contact_dt, angle);
-                self.state.y = trial.y;
-                self.state.k1 = trial.k7;
-                self.state.t = t_new;
-                self.state.stats.accepted += 1;
-                // PI step-size control (Hairer–Wanner DOPRI5).
-                const BETA: f64 = 0.04;
-                let fac11 = err.max(1e-10).powf(0.2 - BETA * 0.75);
-                let fac = (fac11 / self.state.err_old.powf(BETA) / 0.9).clamp(0.2, 10.0);
-                let mut h_new = h / fac;
-                if rejected_last {
-                    h_new = h_new.min(h);
-                }
-                self.state.err_old = err.max(1e-4);
-                // A step clipped to hit t_stop keeps the step the controller had before.
-                self.state.h = if last { h_new.max(self.state.h) } else { h_new };
-                rejected_last = false;
-                cs0 = cs1;
-                if let Some((name, value)) = first_non_finite(&self.state.y) {
+            if let Step::Accepted(accepted) = step {
+                self.record(&start, &accepted);
+                start = accepted.end;
+                // An accepted step can still end on a state that is not finite (an overflow
+                // the scaled error norm does not see): the run ends there.
+                if let Some((i, value)) = first_non_finite(self.state.stepper.state()) {
                     return Err(PlantError::NonFiniteState {
-                        t: self.state.t,
-                        name,
+                        t: self.time(),
+                        name: STATE_NAMES[i],
                         value,
                     });
                 }
-            } else {
-                // Reject.
-                self.state.stats.rejected += 1;
-                let h_new = if err <= 1.0 {
-                    h_switch.min(h * 0.5)
-                } else if err.is_finite() {
-                    h * (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
-                } else {
-                    h * 0.1
-                };
-                if h_new < min_step {
-                    if let Some((name, value)) =
-                        first_non_finite(&trial.y).filter(|_| !err.is_finite())
-                    {
-                        return Err(PlantError::NonFiniteState {
-                            t: self.state.t,
-                            name,
-                            value,
-                        });
-                    }
-                    return Err(PlantError::StepSizeUnderflow {
-                        t: self.state.t,
-                        h: h_new,
-                        min_step,
-                    });
-                }
-                self.state.h = h_new;
-                rejected_last = true;
             }
-            if steps >= max_steps && self.state.t < t_end {
+            if steps >= max_steps && self.time() < t_end {
                 return Err(PlantError::TooManySteps {
-                    t: self.state.t,
+                    t: self.time(),
                     t_end,
                     max_steps,
                 });
             }
         }
         // Apply a seizure that falls exactly on t_end.
-        if !self.state.disc.race_locked && seize_time > 0.0 && self.state.t >= seize_time {
+        if self.seizure_due() {
             self.lock_race();
         }
         Ok(())
+    }
+
+    /// Follows the contact angle to the end of an accepted step from contact `start` and adds
+    /// the step to the truth window.
+    fn record(&mut self, start: &ContactState, step: &AcceptedStep) {
+        let end = &step.end;
+        let in_contact = f64::from(u8::from(start.in_contact) + u8::from(end.in_contact));
+        let contact_dt = step.h * 0.5 * in_contact;
+        self.state.angle.follow(end);
+        let angle = end.in_contact.then_some(self.state.angle.unwrapped);
+        self.state.truth.record(
+            &self.settings.truth,
+            step.t0 + 0.5 * step.h,
+            step.h,
+            contact_dt,
+            angle,
+        );
+    }
+
+    /// The plant's error for a failed step at the current time.
+    fn step_error(&self, e: StepError) -> PlantError {
+        let t = self.time();
+        match e {
+            StepError::StepSizeUnderflow { h } => PlantError::StepSizeUnderflow {
+                t,
+                h,
+                min_step: self.settings.params.min_step,
+            },
+            StepError::NonFiniteState { index, value } => PlantError::NonFiniteState {
+                t,
+                name: STATE_NAMES[index],
+                value,
+            },
+            StepError::SingularMassMatrix(m) => PlantError::SingularMassMatrix {
+                t,
+                rotor_angle: m.rotor_angle,
+                rotor_mass: m.mass,
+                unbalance: m.unbalance,
+                rotor_polar_inertia: m.polar_inertia,
+            },
+        }
     }
 
     /// What the two displacement sensors read:
@@ -528,9 +733,10 @@ impl Plant {
     /// `sensor_runout · (cos(θ_r + phase), sin(θ_r + phase))` turning with the rotor angle.
     /// A term at its neutral value (no runout, gain 1, offset 0) is skipped rather than
     /// applied, so that default sensors read exactly `true + noise`, signed zeros included.
+    /// `docs/model.md`, section "Sensors".
     fn sensor_readings(&self) -> (f64, f64) {
         let p = &self.settings.params;
-        let y = &self.state.y;
+        let y = self.state.stepper.state();
         let (mut sx, mut sy) = (y[IX], y[IY]);
         if p.sensor_runout != 0.0 {
             let (s, c) = (y[ITH] + p.sensor_runout_phase).sin_cos();
@@ -550,7 +756,7 @@ impl Plant {
 
     /// All outputs at the current time. Pure read.
     pub fn outputs(&self) -> Outputs {
-        let y = &self.state.y;
+        let y = self.state.stepper.state();
         let cs = self.contact_now();
         let ws = self.state.truth.stats();
         let (sx, sy) = self.sensor_readings();
@@ -572,7 +778,7 @@ impl Plant {
             rotor_temperature: y[ITR],
             effective_clearance: cs.effective_clearance,
             in_contact: cs.in_contact,
-            orbit_truth: self.state.truth.classify_stats(&ws),
+            orbit_truth: self.settings.truth.classify(&ws),
             tdb_x: y[IXH],
             tdb_y: y[IYH],
             penetration: cs.penetration,
@@ -584,7 +790,8 @@ impl Plant {
     }
 }
 
-const STATE_NAMES: [&str; crate::model::N] = [
+/// The names of the continuous state's components, in order.
+const STATE_NAMES: [&str; N] = [
     "x",
     "y",
     "rotor_angle",
@@ -599,13 +806,6 @@ const STATE_NAMES: [&str; crate::model::N] = [
     "tdb_temperature",
     "rotor_temperature",
 ];
-
-fn first_non_finite(y: &State) -> Option<(&'static str, f64)> {
-    y.iter()
-        .enumerate()
-        .find(|(_, v)| !v.is_finite())
-        .map(|(i, v)| (STATE_NAMES[i], *v))
-}
 
 #[cfg(test)]
 mod stiffness_diagnostic {
@@ -630,14 +830,14 @@ mod stiffness_diagnostic {
             p.advance_to(t).unwrap();
             let m = &p.settings.model;
             let d = p.state.disc;
-            let y = p.state.y;
-            let f0 = m.rhs(&y, &d);
+            let y = *p.state.stepper.state();
+            let f0 = m.rhs(&y, &d).unwrap();
             let mut jac = SMatrix::<f64, 13, 13>::zeros();
             for j in 0..13 {
                 let mut yp = y;
                 let h = 1e-7 * y[j].abs().max(1e-6);
                 yp[j] += h;
-                let f1 = m.rhs(&yp, &d);
+                let f1 = m.rhs(&yp, &d).unwrap();
                 for i in 0..13 {
                     jac[(i, j)] = (f1[i] - f0[i]) / h;
                 }
@@ -647,11 +847,46 @@ mod stiffness_diagnostic {
             v.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap());
             println!(
                 "{name}: h {:e} stats {:?} eig {:?}",
-                p.state.h,
-                p.state.stats,
+                p.state.stepper.proposed_step(),
+                p.step_stats(),
                 &v[..5]
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod step_failure_tests {
+    use super::*;
+
+    #[test]
+    fn a_singular_mass_matrix_fails_the_step_and_says_what_was_singular() {
+        // No valid parameters give one: zero the polar inertia of a built plant (with
+        // m = 1 kg at θ = 0 the determinant evaluates to exactly zero).
+        let mut plant = Plant::new(PlantParams {
+            rotor_mass: 1.0,
+            unbalance: 1e-4,
+            ..Default::default()
+        })
+        .unwrap();
+        plant.settings.model.jc = 0.0;
+        let e = plant.advance_to(1e-3).unwrap_err();
+        assert_eq!(
+            e,
+            PlantError::SingularMassMatrix {
+                t: 0.0,
+                rotor_angle: 0.0,
+                rotor_mass: 1.0,
+                unbalance: 1e-4,
+                rotor_polar_inertia: 0.0,
+            }
+        );
+        let m = e.to_string();
+        assert!(
+            m.contains("mass matrix") && m.contains("rotor_polar_inertia = 0 kg·m²"),
+            "{m}"
+        );
+        assert_eq!(plant.time(), 0.0);
     }
 }
 
@@ -834,7 +1069,7 @@ mod sensor_and_wear_tests {
             );
             assert_eq!(a.settings.model, b.settings.model);
             assert_eq!(a.settings.h_switch.to_bits(), b.settings.h_switch.to_bits());
-            assert_eq!(a.settings.atol, b.settings.atol);
+            assert_eq!(a.settings.tolerances, b.settings.tolerances);
             assert_eq!(a.outputs().effective_clearance, c + w);
             assert_eq!(a.params().clearance, c, "the nominal clearance is kept");
         }
@@ -921,8 +1156,9 @@ mod sensor_and_wear_tests {
             let (oa, ob) = (a.outputs(), b.outputs());
             assert_eq!(all_bits(&oa), all_bits(&ob));
             let s = &a.state;
-            assert_eq!(oa.x.to_bits(), (s.y[IX] + s.noise_x).to_bits());
-            assert_eq!(oa.y.to_bits(), (s.y[IY] + s.noise_y).to_bits());
+            let y = s.stepper.state();
+            assert_eq!(oa.x.to_bits(), (y[IX] + s.noise_x).to_bits());
+            assert_eq!(oa.y.to_bits(), (y[IY] + s.noise_y).to_bits());
             checked_zero |= oa.x_true.to_bits() == (-0.0f64).to_bits();
         });
         assert!(checked_zero, "the -0 start was read");

@@ -17,7 +17,10 @@
 //!
 //! Spectra of `x` are never used, so the identifier is validated against independent truth.
 //! The signed net angle travel is also kept, so the whirl direction is known (negative:
-//! backward whirl).
+//! backward whirl). See `docs/model.md`, section "Truth".
+//!
+//! [`TruthRule`] holds what the parameters fix (bin width, thresholds), [`TruthWindow`] the
+//! bins that fill as the plant steps.
 
 use orbit_class::OrbitClass;
 use serde::{Deserialize, Serialize};
@@ -52,30 +55,80 @@ pub struct WindowStats {
     pub angle_travel: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub(crate) struct TruthWindow {
-    bins: Vec<Bin>,
+/// The rule: the window's bin width and the two thresholds, from the parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct TruthRule {
     bin_width: f64,
-    current: i64,
     duty_threshold: f64,
     whirl_span: f64,
 }
 
-impl TruthWindow {
+impl TruthRule {
+    /// The rule for a window of `window` s, the duty threshold and the whirl turns.
     pub fn new(window: f64, duty_threshold: f64, whirl_turns: f64) -> Self {
-        TruthWindow {
-            bins: vec![Bin::default(); TRUTH_BINS],
+        TruthRule {
             bin_width: window / TRUTH_BINS as f64,
-            current: 0,
             duty_threshold,
             whirl_span: whirl_turns * core::f64::consts::TAU,
         }
     }
 
+    /// The orbit class from window statistics already computed by [`TruthWindow::stats`].
+    pub fn classify(&self, s: &WindowStats) -> OrbitClass {
+        if s.contact_time <= 0.0 {
+            OrbitClass::NoTouchdown
+        } else if s.duty < self.duty_threshold {
+            OrbitClass::RubBouncing
+        } else if s.angle_span >= self.whirl_span {
+            OrbitClass::FullRub
+        } else {
+            OrbitClass::Pendulum
+        }
+    }
+}
+
+/// The trailing window: a ring of `TRUTH_BINS` bins, `current` the index of the newest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct TruthWindow {
+    #[serde(deserialize_with = "exactly_the_bins")]
+    bins: Vec<Bin>,
+    current: i64,
+}
+
+/// Decodes the bins, refusing any other number than `TRUTH_BINS` (the ring is indexed modulo
+/// that).
+fn exactly_the_bins<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<Bin>, D::Error> {
+    let bins = Vec::<Bin>::deserialize(d)?;
+    if bins.len() != TRUTH_BINS {
+        let expected = format!("the {TRUTH_BINS} bins of the truth window");
+        return Err(serde::de::Error::invalid_length(
+            bins.len(),
+            &expected.as_str(),
+        ));
+    }
+    Ok(bins)
+}
+
+impl TruthWindow {
+    /// An empty window.
+    pub fn new() -> Self {
+        TruthWindow {
+            bins: vec![Bin::default(); TRUTH_BINS],
+            current: 0,
+        }
+    }
+
     /// Adds one accepted step: midpoint time, duration, time in contact and the unwrapped
     /// contact angle at its end if it ends in contact.
-    pub fn record(&mut self, t_mid: f64, dt: f64, contact_dt: f64, angle: Option<f64>) {
-        let idx = (t_mid / self.bin_width).floor() as i64;
+    pub fn record(
+        &mut self,
+        rule: &TruthRule,
+        t_mid: f64,
+        dt: f64,
+        contact_dt: f64,
+        angle: Option<f64>,
+    ) {
+        let idx = (t_mid / rule.bin_width).floor() as i64;
         if idx > self.current {
             let gap = (idx - self.current).min(TRUTH_BINS as i64);
             for k in 0..gap {
@@ -100,6 +153,43 @@ impl TruthWindow {
             }
             b.last_angle = a;
         }
+    }
+
+    /// Checks a decoded window at time `t` under `rule`: every bin finite, the newest bin not
+    /// ahead of `t`. Gives the name, value and expectation of what does not fit.
+    pub fn check(&self, rule: &TruthRule, t: f64) -> Result<(), (&'static str, f64, String)> {
+        let now = (t / rule.bin_width).floor();
+        if !(self.current >= 0 && self.current as f64 <= now) {
+            return Err((
+                "truth window bin",
+                self.current as f64,
+                format!("a bin from 0 to {now}, the bin of t = {t} s"),
+            ));
+        }
+        for b in &self.bins {
+            let Bin {
+                time,
+                contact_time,
+                angle_min,
+                angle_max,
+                first_angle,
+                last_angle,
+                has_angle: _,
+            } = *b;
+            for v in [
+                time,
+                contact_time,
+                angle_min,
+                angle_max,
+                first_angle,
+                last_angle,
+            ] {
+                if !v.is_finite() {
+                    return Err(("truth window sum", v, "a finite value".into()));
+                }
+            }
+        }
+        Ok(())
     }
 
     pub fn stats(&self) -> WindowStats {
@@ -132,42 +222,44 @@ impl TruthWindow {
         }
         s
     }
-
-    #[cfg(test)]
-    pub fn classify(&self) -> OrbitClass {
-        self.classify_stats(&self.stats())
-    }
-
-    /// The orbit class from window statistics already computed by [`stats`](Self::stats).
-    pub fn classify_stats(&self, s: &WindowStats) -> OrbitClass {
-        if s.contact_time <= 0.0 {
-            OrbitClass::NoTouchdown
-        } else if s.duty < self.duty_threshold {
-            OrbitClass::RubBouncing
-        } else if s.angle_span >= self.whirl_span {
-            OrbitClass::FullRub
-        } else {
-            OrbitClass::Pendulum
-        }
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn feed(w: &mut TruthWindow, t0: f64, t1: f64, dt: f64, f: impl Fn(f64) -> (bool, f64)) {
+    struct Truth {
+        rule: TruthRule,
+        window: TruthWindow,
+    }
+
+    impl Truth {
+        fn classify(&self) -> OrbitClass {
+            self.rule.classify(&self.window.stats())
+        }
+
+        fn stats(&self) -> WindowStats {
+            self.window.stats()
+        }
+    }
+
+    fn feed(w: &mut Truth, t0: f64, t1: f64, dt: f64, f: impl Fn(f64) -> (bool, f64)) {
         let mut t = t0;
         while t < t1 {
             let (c, a) = f(t + dt);
-            w.record(t + 0.5 * dt, dt, if c { dt } else { 0.0 }, c.then_some(a));
+            let contact_dt = if c { dt } else { 0.0 };
+            w.window
+                .record(&w.rule, t + 0.5 * dt, dt, contact_dt, c.then_some(a));
             t += dt;
         }
     }
 
     #[test]
     fn rule_on_synthetic_histories() {
-        let mut w = TruthWindow::new(0.1, 0.9, 1.0);
+        let mut w = Truth {
+            rule: TruthRule::new(0.1, 0.9, 1.0),
+            window: TruthWindow::new(),
+        };
         assert_eq!(w.classify(), OrbitClass::NoTouchdown);
         feed(&mut w, 0.0, 0.2, 1e-4, |_| (false, 0.0));
         assert_eq!(w.classify(), OrbitClass::NoTouchdown);
@@ -191,5 +283,18 @@ mod tests {
         // A long gap clears the window.
         feed(&mut w, 5.0, 5.2, 1e-4, |_| (false, 0.0));
         assert_eq!(w.classify(), OrbitClass::NoTouchdown);
+    }
+
+    #[test]
+    fn a_window_of_another_size_does_not_decode() {
+        let w = serde_json::to_value(TruthWindow::new()).unwrap();
+        assert_eq!(
+            serde_json::from_value::<TruthWindow>(w.clone()).unwrap(),
+            TruthWindow::new()
+        );
+        let mut short = w;
+        short["bins"].as_array_mut().unwrap().pop();
+        let e = serde_json::from_value::<TruthWindow>(short).unwrap_err();
+        assert!(e.to_string().contains("99"), "{e}");
     }
 }

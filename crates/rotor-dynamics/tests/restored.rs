@@ -1,21 +1,131 @@
-//! A plant restored from a snapshot is checked against what its parameters imply.
+//! The saved state of a plant: what evolves, and nothing derived from the parameters; a
+//! restored plant continues bit for bit, and one whose bytes were altered is refused.
 
-use rotor_dynamics::{Plant, PlantParams};
+use rotor_dynamics::{Plant, PlantParams, RestoreError, SNAPSHOT_FORMAT};
+use serde_json::{Value, json};
+
+/// A drop with sensor noise and unbalance whose race seizes at 40 ms.
+fn params() -> PlantParams {
+    PlantParams {
+        sensor_noise_std: 1e-6,
+        noise_seed: 3,
+        unbalance: 5e-6,
+        race_seize_time: 0.04,
+        ..Default::default()
+    }
+}
+
+fn running(t: f64) -> Plant {
+    let mut plant = Plant::new(params()).unwrap();
+    plant.set_amb_force(1.0, -2.0);
+    plant.advance_to(t).unwrap();
+    plant
+}
+
+fn keys(v: &Value) -> Vec<&str> {
+    let mut k: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    k.sort_unstable();
+    k
+}
 
 #[test]
-fn altered_derived_constants_are_detected() {
-    let mut plant = Plant::new(PlantParams::default()).unwrap();
-    plant.advance_to(0.01).unwrap();
-    assert!(plant.settings_are_consistent());
-    let snapshot = serde_json::to_value(&plant).unwrap();
-    let back: Plant = serde_json::from_value(snapshot.clone()).unwrap();
-    assert!(
-        back.settings_are_consistent(),
-        "a faithful round trip stays consistent"
+fn the_saved_state_is_the_parameters_and_what_evolves() {
+    let saved = serde_json::to_value(running(0.01)).unwrap();
+    assert_eq!(keys(&saved), ["format", "params", "state"]);
+    assert_eq!(saved["format"], json!(SNAPSHOT_FORMAT));
+    assert_eq!(saved["params"], serde_json::to_value(params()).unwrap());
+    let state = &saved["state"];
+    assert_eq!(
+        keys(state),
+        [
+            "angle", "disc", "noise_x", "noise_y", "rng", "stepper", "truth"
+        ]
     );
-    // The same bytes with one derived constant changed (the clearance the model uses).
-    let mut altered = snapshot;
-    altered["settings"]["model"]["c"] = serde_json::json!(-1.0);
-    let bad: Plant = serde_json::from_value(altered).unwrap();
-    assert!(!bad.settings_are_consistent());
+    assert_eq!(keys(&state["stepper"]), ["err_old", "h", "stats", "t", "y"]);
+    assert_eq!(keys(&state["truth"]), ["bins", "current"]);
+}
+
+#[test]
+fn a_restored_plant_continues_bit_for_bit() {
+    for t in [0.0, 0.012, 0.04] {
+        let mut original = running(t);
+        let mut restored: Plant =
+            serde_json::from_value(serde_json::to_value(&original).unwrap()).unwrap();
+        restored.check_restored().unwrap();
+        assert_eq!(restored.outputs(), original.outputs(), "t = {t}");
+        // Through the seizure and many contacts; after the first step even the stages the
+        // restored plant evaluated again are the same bits.
+        for k in 1..=60 {
+            let t_next = t + k as f64 * 1e-3;
+            original.advance_to(t_next).unwrap();
+            restored.advance_to(t_next).unwrap();
+            assert_eq!(restored, original, "from {t} s to {t_next} s");
+        }
+        assert!(original.race_locked());
+    }
+}
+
+#[test]
+fn another_snapshot_format_is_refused() {
+    let mut saved = serde_json::to_value(running(0.01)).unwrap();
+    saved["format"] = json!(1);
+    let e = serde_json::from_value::<Plant>(saved).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("plant snapshot format 1 is not supported, expected 2"),
+        "{e}"
+    );
+}
+
+/// The saved plant with `alter` applied, decoded (it must decode) and checked.
+fn check_altered(alter: impl FnOnce(&mut Value)) -> Result<(), RestoreError> {
+    let mut saved = serde_json::to_value(running(0.01)).unwrap();
+    alter(&mut saved);
+    let plant: Plant = serde_json::from_value(saved).expect("decodes");
+    plant.check_restored()
+}
+
+fn refused_state(alter: impl FnOnce(&mut Value)) -> (&'static str, String) {
+    match check_altered(alter) {
+        Err(e @ RestoreError::State { name, .. }) => (name, e.to_string()),
+        other => panic!("expected a refused state, got {other:?}"),
+    }
+}
+
+#[test]
+fn an_altered_state_is_refused_with_what_does_not_fit() {
+    assert_eq!(check_altered(|_| {}), Ok(()));
+    // Parameters: the plant's own validation names the parameter.
+    let e = check_altered(|s| s["params"]["initial_y"] = json!(-3e-4)).unwrap_err();
+    assert!(
+        matches!(&e, RestoreError::Params(p) if p.name == "initial_x"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("clearance"), "{e}");
+    let (name, message) = refused_state(|s| s["state"]["stepper"]["t"] = json!(-1.0));
+    assert_eq!(name, "t");
+    assert!(
+        message.contains("-1") && message.contains(">= 0 s"),
+        "{message}"
+    );
+    let (name, _) = refused_state(|s| s["state"]["stepper"]["h"] = json!(0.0));
+    assert_eq!(name, "proposed step");
+    let (name, _) = refused_state(|s| s["state"]["disc"]["impact_velocity"] = json!(1e-9));
+    assert_eq!(name, "impact velocity");
+    // The race is free until its seizure at 40 ms: locked at 10 ms it belongs to another
+    // plant; seized from the start, it must be locked.
+    let (name, message) = refused_state(|s| s["state"]["disc"]["race_locked"] = json!(true));
+    assert_eq!(name, "race locked");
+    assert!(message.contains("race_seize_time = 0.04"), "{message}");
+    let (name, _) = refused_state(|s| s["params"]["race_seized"] = json!(true));
+    assert_eq!(name, "race locked");
+    let (name, _) = refused_state(|s| {
+        s["params"]["race_seized"] = json!(true);
+        s["state"]["disc"]["race_locked"] = json!(true);
+    });
+    assert_eq!(name, "inner_race_speed");
+    // Bins of the 0.1 s truth window read as those of a 1 s one: the newest lies after the
+    // time.
+    let (name, _) = refused_state(|s| s["params"]["truth_window"] = json!(1.0));
+    assert_eq!(name, "truth window bin");
 }

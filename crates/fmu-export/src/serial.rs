@@ -14,7 +14,10 @@
 //! all rejected with a message that says what was expected and what was found.
 
 pub const MAGIC: [u8; 8] = *b"TDFMUST\0";
-pub const FORMAT_VERSION: u32 = 1;
+/// Raised whenever a model's payload changes layout, so that an older state is refused
+/// ("unsupported FMU state format version") instead of misread. 2: RotorTdb's plant saves
+/// what evolves, not its derived constants.
+pub const FORMAT_VERSION: u32 = 2;
 
 /// FNV-1a, 64 bit: cheap, and enough to catch truncation and accidental corruption.
 pub fn fnv1a(bytes: &[u8]) -> u64 {
@@ -126,8 +129,8 @@ mod tests {
                 .contains("unexpected bytes")
         );
         assert!(open("{abc}", b"garbage garbage garbage").is_err());
-        let mut v2 = b;
-        v2[8] = 2;
-        assert!(open("{abc}", &v2).unwrap_err().contains("version"));
+        let mut older = b;
+        older[8..12].copy_from_slice(&(FORMAT_VERSION - 1).to_le_bytes());
+        assert!(open("{abc}", &older).unwrap_err().contains("version"));
     }
 }

@@ -17,7 +17,9 @@
 //!
 //! After an accepted step the stages `k1 … k7` of that step stay in the stepper until the next
 //! call (the first stage of the next step is copied from `k7` only then): Dormand and Prince's
-//! continuous extension needs exactly these to interpolate inside the step.
+//! continuous extension interpolates inside the step from these, the step's start and length
+//! ([`AcceptedStep`]) and the state at its start (which the step overwrites: a dense output
+//! would keep a copy).
 
 use serde::{Deserialize, Serialize};
 
@@ -213,8 +215,8 @@ impl From<SingularMassMatrix> for StepError {
 }
 
 /// The integration state and the step-size control. Serialised: time, state, proposed step,
-/// remembered error and the statistics; the stages are recomputed from the state (they are
-/// a function of it and the inputs).
+/// remembered error and the statistics. The stages are not: the first stage of the next step,
+/// a function of the state and the inputs, is evaluated again.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct Stepper {
     t: f64,
@@ -227,6 +229,10 @@ pub(crate) struct Stepper {
     /// Stages `k1 … k7` of the last step tried.
     #[serde(skip, default = "no_stages")]
     k: [State; STAGES],
+    /// The end of the last step tried.
+    #[serde(skip)]
+    y_trial: State,
+    /// Where the first stage of the next step is.
     #[serde(skip)]
     fsal: Fsal,
     /// The last try was rejected: the next accepted step may not grow.
@@ -248,6 +254,7 @@ impl Stepper {
             err_old: ERROR_MEMORY_FLOOR,
             stats: StepStats::default(),
             k: no_stages(),
+            y_trial: State::zeros(),
             fsal: Fsal::Stale,
             rejected_last: false,
         }
@@ -310,6 +317,7 @@ impl Stepper {
     /// Tries one step from the current state towards `t_stop`, at most `h_max` long. A step
     /// the error control accepts is still rejected when `limit(h, &contact_at_its_end)` gives
     /// a retry step.
+    #[inline]
     pub fn step(
         &mut self,
         model: &Model,
@@ -320,7 +328,7 @@ impl Stepper {
         limit: impl FnOnce(f64, &ContactState) -> Option<f64>,
     ) -> Result<Step, StepError> {
         match self.fsal {
-            Fsal::Stale => self.k[0] = model.rhs(&self.y, d)?,
+            Fsal::Stale => model.rhs_into(&self.y, d, &mut self.k[0])?,
             Fsal::Last => self.k[0] = self.k[STAGES - 1],
             Fsal::First => {}
         }
@@ -331,8 +339,8 @@ impl Stepper {
         if landed {
             h = remaining;
         }
-        let (y_new, end) = self.stages(model, d, h)?;
-        let mut err = tol.error_norm(&self.y, &y_new, &self.error_estimate(h));
+        let end = self.stages(model, d, h)?;
+        let mut err = tol.error_norm(&self.y, &self.y_trial, &self.error_estimate(h));
         if !err.is_finite() {
             err = f64::INFINITY;
         }
@@ -340,7 +348,7 @@ impl Stepper {
             match limit(h, &end) {
                 None => {
                     let t0 = self.t;
-                    self.accept(y_new, h, err, landed.then_some(t_stop));
+                    self.accept(h, err, landed.then_some(t_stop));
                     return Ok(Step::Accepted(AcceptedStep { t0, h, landed, end }));
                 }
                 Some(retry) => (retry, Rejection::Limit),
@@ -355,7 +363,7 @@ impl Stepper {
         self.stats.rejected += 1;
         if retry < tol.min_step {
             if why == Rejection::NonFiniteError
-                && let Some((index, value)) = first_non_finite(&y_new)
+                && let Some((index, value)) = first_non_finite(&self.y_trial)
             {
                 return Err(StepError::NonFiniteState { index, value });
             }
@@ -366,33 +374,30 @@ impl Stepper {
         Ok(Step::Rejected(why))
     }
 
-    /// The stages `k2 … k7` of a step of length `h` (into `self.k`, `k1` at hand), the new
-    /// state and the contact there. Six evaluations, no allocation.
+    /// The stages `k2 … k7` of a step of length `h` (into `self.k`, `k1` at hand) and its end
+    /// (into `self.y_trial`); gives the contact there. Six evaluations, no allocation.
     #[inline]
     fn stages(
         &mut self,
         model: &Model,
         d: &Discrete,
         h: f64,
-    ) -> Result<(State, ContactState), SingularMassMatrix> {
+    ) -> Result<ContactState, SingularMassMatrix> {
         let y = &self.y;
         let k = &mut self.k;
-        k[1] = model.rhs(&(y + k[0] * (h * A21)), d)?;
-        k[2] = model.rhs(&(y + (k[0] * A31 + k[1] * A32) * h), d)?;
-        k[3] = model.rhs(&(y + (k[0] * A41 + k[1] * A42 + k[2] * A43) * h), d)?;
-        k[4] = model.rhs(
-            &(y + (k[0] * A51 + k[1] * A52 + k[2] * A53 + k[3] * A54) * h),
-            d,
-        )?;
-        k[5] = model.rhs(
-            &(y + (k[0] * A61 + k[1] * A62 + k[2] * A63 + k[3] * A64 + k[4] * A65) * h),
-            d,
-        )?;
-        let y_new = y + (k[0] * B1 + k[2] * B3 + k[3] * B4 + k[4] * B5 + k[5] * B6) * h;
-        let (k7, end) = model.rhs_and_contact(&y_new, d)?;
-        k[6] = k7;
+        let at = y + k[0] * (h * A21);
+        model.rhs_into(&at, d, &mut k[1])?;
+        let at = y + (k[0] * A31 + k[1] * A32) * h;
+        model.rhs_into(&at, d, &mut k[2])?;
+        let at = y + (k[0] * A41 + k[1] * A42 + k[2] * A43) * h;
+        model.rhs_into(&at, d, &mut k[3])?;
+        let at = y + (k[0] * A51 + k[1] * A52 + k[2] * A53 + k[3] * A54) * h;
+        model.rhs_into(&at, d, &mut k[4])?;
+        let at = y + (k[0] * A61 + k[1] * A62 + k[2] * A63 + k[3] * A64 + k[4] * A65) * h;
+        model.rhs_into(&at, d, &mut k[5])?;
+        self.y_trial = y + (k[0] * B1 + k[2] * B3 + k[3] * B4 + k[4] * B5 + k[5] * B6) * h;
         let _ = (C2, C3, C4, C5); // nodes, documented; the system is autonomous
-        Ok((y_new, end))
+        model.rhs_and_contact_into(&self.y_trial, d, &mut k[6])
     }
 
     /// Estimated local error of the step of length `h` whose stages are in `self.k`.
@@ -402,10 +407,10 @@ impl Stepper {
         (k[0] * E1 + k[2] * E3 + k[3] * E4 + k[4] * E5 + k[5] * E6 + k[6] * E7) * h
     }
 
-    /// Takes the step to `y_new` (ending on `landing` when given) and chooses the next step.
-    fn accept(&mut self, y_new: State, h: f64, err: f64, landing: Option<f64>) {
+    /// Takes the step tried (ending on `landing` when given) and chooses the next step.
+    fn accept(&mut self, h: f64, err: f64, landing: Option<f64>) {
         self.t = landing.unwrap_or(self.t + h);
-        self.y = y_new;
+        self.y = self.y_trial;
         self.stats.accepted += 1;
         let fac = (err.max(ERROR_FLOOR).powf(ALPHA) / self.err_old.powf(BETA) / SAFETY)
             .clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
@@ -457,7 +462,8 @@ mod tests {
             let mut s = Stepper::new(y, h);
             s.k[0] = m.rhs(&y, &d).unwrap();
             for _ in 0..steps {
-                (s.y, _) = s.stages(&m, &d, h).unwrap();
+                s.stages(&m, &d, h).unwrap();
+                s.y = s.y_trial;
                 s.k[0] = s.k[STAGES - 1];
             }
             s.y

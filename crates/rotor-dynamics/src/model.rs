@@ -89,17 +89,11 @@ pub(crate) const ITR: usize = 12;
 /// The thermally shrunk clearance never goes below this fraction of the cold clearance.
 pub const MIN_CLEARANCE_FRACTION: f64 = 0.05;
 
-/// The rotor's 3×3 mass matrix could not be inverted: its determinant, `m² J_c` in exact
-/// arithmetic, evaluated to zero.
+/// The rotor's 3×3 mass matrix (of the rotor mass, unbalance and polar inertia) could not be
+/// inverted at this rotor angle `θ` \[rad\]: its determinant, `m² J_c` in exact arithmetic,
+/// evaluated to zero.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SingularMassMatrix {
-    /// Rotor mass `m` \[kg\].
-    pub mass: f64,
-    /// Unbalance `e` \[m\].
-    pub unbalance: f64,
-    /// Polar moment of inertia about the centre of mass `J_c` \[kg·m²\].
-    pub polar_inertia: f64,
-    /// Rotor angle `θ` the matrix was evaluated at \[rad\].
     pub rotor_angle: f64,
 }
 
@@ -400,33 +394,49 @@ impl Model {
         cs
     }
 
-    /// Time derivative of the state.
-    #[inline]
+    /// Time derivative of the state (a convenience of the tests).
+    #[cfg(test)]
     pub fn rhs(&self, y: &State, d: &Discrete) -> Result<State, SingularMassMatrix> {
-        let cs = self.contact(y, d);
-        self.rhs_with(y, d, &cs)
+        let mut dy = State::zeros();
+        self.rhs_into(y, d, &mut dy)?;
+        Ok(dy)
     }
 
-    /// Time derivative and the contact it was computed with.
+    /// Writes the time derivative of the state into `dy` (the integrator's stage, in place).
     #[inline]
-    pub fn rhs_and_contact(
+    pub fn rhs_into(
         &self,
         y: &State,
         d: &Discrete,
-    ) -> Result<(State, ContactState), SingularMassMatrix> {
+        dy: &mut State,
+    ) -> Result<(), SingularMassMatrix> {
         let cs = self.contact(y, d);
-        Ok((self.rhs_with(y, d, &cs)?, cs))
+        self.rhs_with(y, d, &cs, dy)
     }
 
-    /// Time derivative given the already evaluated contact.
+    /// Writes the time derivative into `dy` and gives the contact it was computed with.
+    #[inline]
+    pub fn rhs_and_contact_into(
+        &self,
+        y: &State,
+        d: &Discrete,
+        dy: &mut State,
+    ) -> Result<ContactState, SingularMassMatrix> {
+        let cs = self.contact(y, d);
+        self.rhs_with(y, d, &cs, dy)?;
+        Ok(cs)
+    }
+
+    /// Time derivative given the already evaluated contact, into `dy`.
     #[inline]
     fn rhs_with(
         &self,
         y: &State,
         d: &Discrete,
         cs: &ContactState,
-    ) -> Result<State, SingularMassMatrix> {
-        let mut dy = State::zeros();
+        dy: &mut State,
+    ) -> Result<(), SingularMassMatrix> {
+        *dy = State::zeros();
         let (sa, ca) = (cs.ny, cs.nx);
         // Contact force on the rotor: −F_n n − F_t t, t = (−sin α, cos α).
         let (fcx, fcy) = if cs.in_contact {
@@ -464,12 +474,9 @@ impl Model {
                 me * self.e + self.jc,
             );
             let q = Vector3::new(q1, q2, q3);
-            let inverse = mm.try_inverse().ok_or(SingularMassMatrix {
-                mass: self.m,
-                unbalance: self.e,
-                polar_inertia: self.jc,
-                rotor_angle: th,
-            })?;
+            let inverse = mm
+                .try_inverse()
+                .ok_or(SingularMassMatrix { rotor_angle: th })?;
             let acc = inverse * q;
             dy[IVX] = acc[0];
             dy[IVY] = acc[1];
@@ -490,7 +497,7 @@ impl Model {
             (self.beta * cs.friction_power + drag_loss - self.gi * (y[ITI] - self.t_amb)) / self.ci;
         dy[ITR] =
             ((1.0 - self.beta) * cs.friction_power - self.gr * (y[ITR] - self.t_amb)) / self.cr;
-        Ok(dy)
+        Ok(())
     }
 
     /// Mechanical energy: rotor kinetic + gravity potential, housing kinetic + support
@@ -619,12 +626,7 @@ mod tests {
         let y = y0(&p);
         assert_eq!(
             m.rhs(&y, &disc()),
-            Err(SingularMassMatrix {
-                mass: 1.0,
-                unbalance: 1e-4,
-                polar_inertia: 0.0,
-                rotor_angle: 0.0,
-            })
+            Err(SingularMassMatrix { rotor_angle: 0.0 })
         );
         // A constant speed drive does not use the third row: nothing to invert.
         let driven = Model::new(&PlantParams {

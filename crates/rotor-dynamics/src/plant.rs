@@ -721,9 +721,9 @@ impl Plant {
             StepError::SingularMassMatrix(m) => PlantError::SingularMassMatrix {
                 t,
                 rotor_angle: m.rotor_angle,
-                rotor_mass: m.mass,
-                unbalance: m.unbalance,
-                rotor_polar_inertia: m.polar_inertia,
+                rotor_mass: self.settings.model.m,
+                unbalance: self.settings.model.e,
+                rotor_polar_inertia: self.settings.model.jc,
             },
         }
     }

@@ -167,23 +167,15 @@ impl TruthWindow {
             ));
         }
         for b in &self.bins {
-            let Bin {
-                time,
-                contact_time,
-                angle_min,
-                angle_max,
-                first_angle,
-                last_angle,
-                has_angle: _,
-            } = *b;
-            for v in [
-                time,
-                contact_time,
-                angle_min,
-                angle_max,
-                first_angle,
-                last_angle,
-            ] {
+            let sums = [
+                b.time,
+                b.contact_time,
+                b.angle_min,
+                b.angle_max,
+                b.first_angle,
+                b.last_angle,
+            ];
+            for v in sums {
                 if !v.is_finite() {
                     return Err(("truth window sum", v, "a finite value".into()));
                 }

@@ -86,6 +86,10 @@ const ERROR_MEMORY_FLOOR: f64 = 1e-4;
 /// A step that would end within this relative distance of the stop time ends on it.
 const LANDING_TOLERANCE: f64 = 1e-9;
 
+/// Absolute tolerance of the two temperatures per metre of `abs_tol` \[K/m\]: 1 mK per nm,
+/// 10 mK at the default 10 nm.
+const TEMPERATURE_TOLERANCE_PER_METRE: f64 = 1e6;
+
 /// Number of stages (the seventh is the first of the next step).
 const STAGES: usize = 7;
 
@@ -112,8 +116,8 @@ pub(crate) struct Tolerances {
 impl Tolerances {
     /// Per-component absolute tolerances derived from `abs_tol` \[m\]: displacements
     /// `abs_tol`; velocities `abs_tol · ω_c` (ω_c the contact natural frequency); rotor angle
-    /// `abs_tol / r`; spin speeds `abs_tol · ω_c / r`; temperatures 1e-6 K per nm of `abs_tol`
-    /// (1e-3 K at the default).
+    /// `abs_tol / r`; spin speeds `abs_tol · ω_c / r`; temperatures
+    /// `abs_tol · TEMPERATURE_TOLERANCE_PER_METRE`. `rel_tol` and `min_step` as given.
     pub fn new(model: &Model, abs_tol: f64, rel_tol: f64, min_step: f64) -> Tolerances {
         let wc = model.contact_frequency();
         let mut a = State::zeros();
@@ -126,8 +130,8 @@ impl Tolerances {
         a[ITH] = abs_tol / model.r;
         a[IW] = abs_tol * wc / model.r;
         a[IWI] = abs_tol * wc / model.r;
-        a[ITI] = abs_tol * 1e6;
-        a[ITR] = abs_tol * 1e6;
+        a[ITI] = abs_tol * TEMPERATURE_TOLERANCE_PER_METRE;
+        a[ITR] = abs_tol * TEMPERATURE_TOLERANCE_PER_METRE;
         Tolerances {
             atol: a,
             rtol: rel_tol,

@@ -25,7 +25,7 @@
 //! 3×3 mass matrix is solved at each evaluation (Cholesky-free closed form through
 //! nalgebra's `Matrix3::try_inverse`). It is symmetric positive definite, its determinant
 //! `m² J_c` does not depend on `θ`; should the inverse still fail (a determinant that
-//! evaluates to zero), the evaluation is an error ([`SingularMassMatrix`]), never a guess.
+//! evaluates to zero), the evaluation is an error (`SingularMassMatrix`), never a guess.
 //! With `constant_speed` the drive holds `θ̈ = 0` and only the first two rows are used.
 //!
 //! # Contact

@@ -1,6 +1,6 @@
 //! The plant: settings (the parameters and what is derived from them) and state (what
-//! evolves), stepped exactly to the communication points by the Dormand–Prince stepper of
-//! [`crate::integrator`]; `docs/model.md`, section "Integration".
+//! evolves), stepped exactly to the communication points by the Dormand–Prince stepper of the
+//! `integrator` module; `docs/model.md`, section "Integration".
 //!
 //! # Contact onset and loss
 //!

@@ -19,7 +19,7 @@
 //! The signed net angle travel is also kept, so the whirl direction is known (negative:
 //! backward whirl). See `docs/model.md`, section "Truth".
 //!
-//! [`TruthRule`] holds what the parameters fix (bin width, thresholds), [`TruthWindow`] the
+//! `TruthRule` holds what the parameters fix (bin width, thresholds), `TruthWindow` the
 //! bins that fill as the plant steps.
 
 use orbit_class::OrbitClass;

@@ -1,4 +1,5 @@
-//! Every reference scenario shows its documented responses in `orbit_truth`.
+//! Every reference scenario is a valid plant and shows its documented responses in
+//! `orbit_truth`.
 
 use fixtures::scenarios;
 use rotor_dynamics::{OrbitClass, Plant, PlantParams};

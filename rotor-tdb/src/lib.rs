@@ -146,17 +146,15 @@ impl FmuModel for RotorTdb {
         })
     }
 
-    /// A deserialized plant must carry the parameters of the parameter variables (which the
-    /// export layer has found inside their ranges), and they must keep the plant's relations:
-    /// altered bytes could otherwise ask for, say, a min_step of 1e-300.
+    /// A deserialized plant (its derived constants rebuilt from its saved parameters) must
+    /// pass the plant's own restore check — valid parameters, a state that fits them — and
+    /// carry the same parameters as the parameter variables (which the export layer has found
+    /// inside their ranges): altered bytes could otherwise ask for, say, a min_step of 1e-300,
+    /// or pair a state with other parameters.
     fn check_restored(&self, vars: &Variables) -> Result<(), String> {
-        let p = self.plant.params();
-        if *p != plant_params(&vars.parameters()) {
+        self.plant.check_restored().map_err(|e| e.to_string())?;
+        if *self.plant.params() != plant_params(&vars.parameters()) {
             return Err("the plant's parameters differ from the parameter variables".into());
-        }
-        p.validate().map_err(|e| e.to_string())?;
-        if !self.plant.settings_are_consistent() {
-            return Err("the plant's derived constants do not follow from its parameters".into());
         }
         Ok(())
     }

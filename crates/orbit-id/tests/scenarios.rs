@@ -10,10 +10,11 @@
 //! (`orbit_class::score`); in the perfect installation every established response must also
 //! be reported before it ends (its latency is printed).
 
+use fixtures::scenarios;
 use orbit_class::OrbitClass;
 use orbit_class::score::{self, Latency, Response};
 use orbit_id::{Detector, Settings};
-use rotor_dynamics::{Plant, PlantParams, scenarios};
+use rotor_dynamics::{Plant, PlantParams};
 
 const FS: f64 = 10e3;
 
@@ -26,7 +27,7 @@ struct Score {
 
 fn score(name: &str) -> Score {
     let sc = scenarios::by_name(name).expect("scenario exists");
-    score_installed(name, &sc.params, 1.0)
+    score_installed(name, &sc.params(), 1.0)
 }
 
 /// The score of scenario `name` with the plant parameters `params` (the scenario's, with
@@ -202,7 +203,7 @@ fn every_reference_scenario_agrees_under_installation_imperfections() {
         let sc = scenarios::by_name(&name).unwrap();
         let c = sc.identifier_clearance;
         for inst in &INSTALLATIONS {
-            let mut p = sc.params.clone();
+            let mut p: PlantParams = sc.params();
             p.sensor_offset_x = inst.offset.0 * c;
             p.sensor_offset_y = inst.offset.1 * c;
             p.sensor_gain_x = inst.gains.0;

@@ -55,7 +55,7 @@ pub(super) fn noise_floor(p: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::synth::Rng;
+    use fixtures::synth::Rng;
 
     #[test]
     fn noise_floor_of_exponential_bins_with_lines() {

@@ -241,15 +241,16 @@ def test_interrupt_then_resume(tmp_path, scheduler):
     out = tmp_path / "resume.csv"
     p = _study(tmp_path, f"""
         [study]
-        stop_time = 0.2
+        stop_time = 0.5
         output = "{out.as_posix()}"
         [plant.unbalance]
         min = 1e-6
         max = 1e-5
-        points = 6
+        points = 10
         [plant.friction_coefficient]
-        values = [0.1, 0.2, 0.3, 0.4]
+        values = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
     """)
+    n = 60  # enough points that the native master is still running when the interrupt comes
     proc = subprocess.Popen([sys.executable, str(ROOT / "scripts" / "sweep.py"), str(p), "--workers", "1",
                              "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60
@@ -263,18 +264,18 @@ def test_interrupt_then_resume(tmp_path, scheduler):
     assert "resume" in err
     first = out.read_bytes()
     done = len(table.read_table(out))
-    assert 3 <= done < 24, "interrupted part way"
+    assert 3 <= done < n, "interrupted part way"
     with out.open("ab") as f:
         f.write(b"0123456789abcdef,7,5e-06,0.2,1,0.0")  # a row cut short by a crash
     s = spec.load_study(p)
     lines = []
     summary = engine.run_study(s, scheduler=scheduler, progress=False, log=lines.append)
     assert any("dropped an unfinished last line" in line for line in lines)
-    assert summary["already_done"] == done and summary["computed"] == 24 - done
+    assert summary["already_done"] == done and summary["computed"] == n - done
     data = out.read_bytes()
     assert data.startswith(first), "finished rows are never rewritten"
     rows = table.read_table(out)
-    assert len(rows) == 24 and len({r["point_id"] for r in rows}) == 24
+    assert len(rows) == n and len({r["point_id"] for r in rows}) == n
     assert {r["point_id"] for r in rows} == {t["point_id"] for t in spec.tasks(s)}
     assert all(r["status"] == "ok" for r in rows)
 

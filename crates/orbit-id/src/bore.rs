@@ -35,7 +35,7 @@
 //!    texture is at most [`CONTACT_TEXTURE`] (0.1 for a window that covers most of the
 //!    circle, where unequal gains leave an ellipse), plus an allowance for the uncertainty of
 //!    the noise correction, is a *contact window*: all its new samples at a plausible wall are
-//!    contact points. Under heavy noise (above about 17 dB) a coherent spectral line (the
+//!    contact points. Under heavy noise (an SNR below about 23 dB) a coherent spectral line (the
 //!    swing or the whirl) must also be present. A window that is not in contact, at low noise
 //!    ([`ENVELOPE_MAX_NOISE`]), gives its *envelope*: per sector, the samples within a band of
 //!    the outermost sample the sector has seen (kept across analyses and shrunk by

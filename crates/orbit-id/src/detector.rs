@@ -61,8 +61,8 @@ pub struct Decision {
     /// Signed whirl frequency from the full spectrum of `x + i·y`, Hz: positive forward,
     /// negative backward; 0 when no directional line stands out (planar motion or noise).
     pub whirl_frequency: f64,
-    /// Horizontal amplitude `sqrt(2·var(x))/c`, noise corrected, 1 (1 for a whirl round the
-    /// bore, `sin φ₀` for a pendulum swinging by ±φ₀).
+    /// Horizontal amplitude `sqrt(2·var(x))` over the local bore radius, noise corrected, 1
+    /// (1 for a whirl round the bore, `sqrt(1 − J₀(2φ₀))` for a pendulum swinging by ±φ₀).
     pub horizontal_amplitude_ratio: f64,
     /// Distance of the orbit centre (window mean of `x + i·y`) from the bore centre divided by
     /// the clearance, 1 (≈ 1 for a pendulum at the bottom, ≈ 0 for a whirl).

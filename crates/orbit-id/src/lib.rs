@@ -96,14 +96,16 @@
 //! * `no_touchdown_ratio = 0.5`: ISO 14839-2 zone C/D limit of a levitated rotor (half the
 //!   minimum clearance);
 //! * `contact_ratio = 0.96`: in contact `r ≥ c`; 4 % margin > five standard errors of the mean
-//!   at SNR 10 dB, and above the bouncing of the reference model (0.79–0.93);
+//!   at SNR 10 dB, and above the bouncing of the reference scenarios (0.73–0.91; the
+//!   shallow flights of micro_bouncing, at 0.985, are caught by the shortfall);
 //! * `split_frequency = 2 f_p`: a whirl that stays in contact round the bore needs
 //!   `c ω² ≥ g`, i.e. `|f| ≥ f_p`, while a pendulum swings at ≤ `f_p`; an octave above
 //!   `f_p` separates them with margin;
 //! * `shortfall_ratio = 0.01`: bouncing means out of contact ≥ 10 % of the time; flights
 //!   averaging 0.1 c deep for 10 % of the time give a mean shortfall of 0.01 c;
-//! * `amplitude_split = sin 60°`: full rub gives `A_h ≥ 1`, a pendulum less than `sin φ₀`
-//!   with φ₀ < 90° (49° in the widest reference scenario);
+//! * `amplitude_split = sin 60°`: full rub gives `A_h ≥ 1`, a pendulum swinging by ±φ₀
+//!   `sqrt(1 − J₀(2φ₀))`, which reaches 0.866 at φ₀ ≈ 56° (0.78 at the 49° of the widest
+//!   reference scenario);
 //! * `centroid_split = J0(π/2)/2 ≈ 0.236`: the centre of a pendulum arc of amplitude
 //!   φ₀ ≤ 90° lies `c·J0(φ₀) ≥ 0.47 c` below the bore centre, that of a whirl at 0;
 //! * `peak_threshold = ln(N/10⁻³)`: white-noise periodogram bins are exponential, so all `N`

@@ -100,13 +100,14 @@ pub struct Settings {
     /// Mean radius ratio below which the rotor is taken as centred (no touchdown), 1.
     /// Default 0.5: the ISO 14839-2 zone C/D limit for a levitated rotor is half the minimum
     /// clearance; a rotor on its touchdown bearing has a mean radius well above it (the
-    /// bouncing of the reference model stays at 0.79–0.93).
+    /// bouncing of the reference scenarios stays at 0.73–0.99).
     pub no_touchdown_ratio: f64,
     /// Mean radius ratio at and above which the rotor is taken as in permanent contact, 1;
     /// between `no_touchdown_ratio` and this, combined rub and bouncing. Default 0.96: in
     /// contact `r = c + δ ≥ c`, so the noise-corrected mean is ≥ 1; the 4 % margin is more than five
     /// standard errors of the mean of L = 952 samples at SNR 10 dB (σ ≈ 0.22 c per axis,
-    /// standard error ≈ 0.007 c) and stays above the bouncing of the reference model (≤ 0.93).
+    /// standard error ≈ 0.007 c) and stays above the bouncing of the reference scenarios (≤ 0.91; the shallow flights of
+    /// micro_bouncing, at 0.985, are caught by the shortfall).
     pub contact_ratio: f64,
     /// Mean shortfall of the radius below the clearance, `mean(max(0, c − r))/c`, above which
     /// the rotor is taken as bouncing even when the mean radius is near `c`, 1. Default 0.01:
@@ -120,10 +121,10 @@ pub struct Settings {
     pub split_frequency: f64,
     /// Horizontal amplitude ratio `A_h = sqrt(2·var(x))/c` separating pendulum (below) from
     /// full rub (above), 1. Default `sin 60° ≈ 0.866`: a full rub round the bore gives
-    /// `A_h ≥ 1` (more when the support yields); a pendulum swinging by ±φ₀ gives less than
-    /// `sin φ₀`, and it stays in contact only for φ₀ < 90° (the normal force at the turning
-    /// points is `m g cos φ₀`). The widest pendulum of the reference scenarios swings to
-    /// `sin φ₀ ≈ 0.76` (49°); 60° lies between it and the full rub.
+    /// `A_h ≥ 1` (more when the support yields); a pendulum swinging by ±φ₀ gives
+    /// `sqrt(1 − J₀(2φ₀))`, and it stays in contact only for φ₀ < 90° (the normal force at
+    /// the turning points is `m g cos φ₀`). The widest pendulum of the reference scenarios
+    /// swings by 49° (0.78); the split is reached at φ₀ ≈ 56°, between it and the full rub.
     pub amplitude_split: f64,
     /// Orbit-centre ratio `|mean(x + i·y)|/c` below which the orbit is taken as centred
     /// (full rub), 1. Default `J0(π/2)/2 ≈ 0.236`: a pendulum arc of amplitude φ₀ ≤ 90° keeps

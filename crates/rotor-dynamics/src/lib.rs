@@ -23,15 +23,16 @@
 //!   `v₀ = 0.05 m/s` (0.16 % of the journal surface speed, so sliding friction is fully
 //!   developed for every slip that matters) it is ≈ 0.15 ms at the rotor weight, instead of
 //!   ≈ 3 µs with `v₀ = 1e-3 m/s`, which would only shave the already negligible rolling slip;
-//! - the contact is Hertzian (`K = 2e10 N/m^1.5`, ≈ 5e7 N/m tangent stiffness at the rotor
-//!   weight) in series with a `1e8 N/m` support, which together give ≈ 3.4e7 N/m and a
-//!   ≈ 290 Hz rotor-on-TDB frequency (well clear of the 200 Hz spin, so the unbalance does
-//!   not drive a contact resonance), rather than a 1e9 N/m penalty; the Hunt–Crossley
+//! - the contact is Hertzian (`K = 2e10 N/m^1.5`, ≈ 1e8 N/m tangent stiffness at the load
+//!   the step control assumes, the larger of the weight and 1 % of `K c^1.5`) in series
+//!   with a `1e8 N/m` support, which together give ≈ 5.1e7 N/m and a ≈ 360 Hz rotor-on-TDB
+//!   frequency (well clear of the 200 Hz spin, so the unbalance does not drive a contact
+//!   resonance), rather than a 1e9 N/m penalty; the Hunt–Crossley
 //!   damping uses an impact velocity of at least 0.05 m/s so that a heavily loaded
 //!   permanent contact is not over-damped (that would be a stiff mode on the TDB mass).
 //!
-//! Both are in the ranges the reference gives and keep a 1 s drop of the reference machine
-//! at a few thousand steps per simulated second.
+//! Both are within the ranges of the literature `docs/model.md` cites and keep a 1 s drop of
+//! the reference machine at a few thousand steps per simulated second.
 //!
 //! # Reference machine (the defaults)
 //!

@@ -59,8 +59,8 @@
 //! tanh(ω_i R_i / v₀)`, `ω̇_i = 0` while seized. Heat: `P_f = |F_t v_slip|`, `β P_f` plus the
 //! race drag loss into the race node, `(1 − β) P_f` into the rotor sleeve node, both lose heat
 //! to ambient/housing through the conductances. Clearance:
-//! `c_eff = c − α_r r (T_r − T_amb) − α_i w_i (T_i − T_amb)` when `thermal_growth`, never
-//! below `MIN_CLEARANCE_FRACTION · c`, where `c = clearance + clearance_wear` is the radial
+//! `c_eff = c − α_r r (T_r − T_amb) − α_i w_i (T_i − T_amb)` when `thermal_growth`, kept
+//! within `[MIN_CLEARANCE_FRACTION · c, 2 c]`, where `c = clearance + clearance_wear` is the radial
 //! clearance of the worn bore (the parameter `clearance` is the nominal, unworn value).
 
 use nalgebra::{Matrix3, SVector, Vector3};
@@ -287,8 +287,9 @@ impl Model {
         }
     }
 
-    /// Tangent stiffness of contact and support in series at the rotor weight \[N/m\]
-    /// (`m g`, or 1 % of `K c^n` without gravity), the stiffness whip locks onto.
+    /// Tangent stiffness of contact and support in series \[N/m\] at the larger of the rotor
+    /// weight `m g` and 1 % of `K c^n` (the latter also stands in when there is no gravity),
+    /// the stiffness whip locks onto; `docs/model.md`, section "Support".
     pub fn series_stiffness(&self) -> f64 {
         let load = (self.m * self.g).max(1e-2 * self.k * self.c.powf(self.n_exp));
         let delta = (load / self.k).powf(1.0 / self.n_exp);

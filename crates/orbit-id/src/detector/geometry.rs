@@ -13,7 +13,7 @@ const CONTACT_TEXTURE_NOISE: f64 = 0.1;
 /// Allowance of the contact texture per unit of runout.
 const CONTACT_TEXTURE_RUNOUT: f64 = 0.4;
 /// Noise per axis (clearances) above which the texture alone does not prove contact
-/// (about 17 dB).
+/// (an SNR of about 23 dB, the definition of docs/validation.md).
 const TEXTURE_RELIABLE_NOISE: f64 = 0.05;
 /// Mean resultant length below which the window's points cover most of the circle.
 const LONG_ARC_RESULTANT: f64 = 0.5;

@@ -71,11 +71,16 @@ unsafe extern "C" fn record(
         .push(rec);
 }
 
-#[cfg(not(all(
-    target_os = "linux",
-    any(target_arch = "x86_64", target_arch = "aarch64")
+#[cfg(not(any(
+    all(
+        target_os = "linux",
+        any(target_arch = "x86_64", target_arch = "aarch64")
+    ),
+    all(target_os = "windows", target_arch = "x86_64")
 )))]
-compile_error!("the test harness's logger relies on the Linux x86_64/aarch64 calling convention");
+compile_error!(
+    "the test harness's logger relies on the Linux x86_64/aarch64 or Windows x64 calling convention"
+);
 
 fn logger() -> fmi2CallbackLogger {
     type Fixed = unsafe extern "C" fn(
@@ -89,8 +94,9 @@ fn logger() -> fmi2CallbackLogger {
     let f: Fixed = record;
     // SAFETY: stable Rust cannot define a C-variadic function. On Linux x86_64 (System V) and
     // aarch64 (AAPCS64) a pointer passed as the first variadic argument travels in the same
-    // register as a sixth fixed pointer parameter, and the FMU always calls the logger with
-    // exactly one variadic argument (the "%s" text), so `record` reads what was passed.
+    // register as a sixth fixed pointer parameter, and on Windows x64 in the same stack slot
+    // (variadic arguments take the places fixed ones would); the FMU always calls the logger
+    // with exactly one variadic argument (the "%s" text), so `record` reads what was passed.
     Some(unsafe {
         core::mem::transmute::<
             Fixed,

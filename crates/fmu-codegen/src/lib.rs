@@ -892,6 +892,30 @@ pub fn build(log_categories: &[&str]) {
     }
 }
 
+/// For `build.rs`, beside [`build`]: on Apple targets, links the package's cdylib with the
+/// install name `@rpath/<modelIdentifier>.dylib`, the name it has in an FMU's
+/// `binaries/darwin64` (otherwise it would carry the path it was linked at).
+pub fn apple_install_name() {
+    if std::env::var("CARGO_CFG_TARGET_VENDOR").as_deref() != Ok("apple") {
+        return;
+    }
+    let dir = std::env::var("CARGO_MANIFEST_DIR").expect("run from a build script");
+    let xml = Path::new(&dir).join("modelDescription.xml");
+    let checked = std::fs::read_to_string(&xml)
+        .map_err(|e| format!("cannot read {}: {e}", xml.display()))
+        .and_then(|text| check(parse(&text)?));
+    match checked {
+        Ok(c) => println!(
+            "cargo:rustc-cdylib-link-arg=-Wl,-install_name,@rpath/{}.dylib",
+            c.model_identifier
+        ),
+        Err(e) => {
+            eprintln!("error: {}: {e}", xml.display());
+            std::process::exit(1);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,43 +1,77 @@
 //! `fmu-pack`: builds a `.fmu` archive (FMI 2.0) from a model description, a shared library
-//! and a Markdown page of documentation.
+//! per platform and a Markdown page of documentation, or checks the binaries of one.
 //!
 //! ```text
-//! fmu-pack --xml modelDescription.xml --lib target/release/liborbit_identifier.so \
+//! fmu-pack --xml modelDescription.xml --lib linux64=target/release/liborbit_identifier.so \
+//!          [--lib win64=orbit_identifier.dll] [--lib darwin64=liborbit_identifier.dylib] \
 //!          --doc documentation.md --out target/fmu/OrbitIdentifier.fmu
+//! fmu-pack --check target/fmu/OrbitIdentifier.fmu
 //! ```
-//! The archive holds `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so` and
-//! `documentation/index.html` (the Markdown page followed by a table of every variable,
-//! generated from the XML), deflate-compressed, with forward-slash names. It is written to a
-//! temporary file and renamed, so an interrupted run never leaves a partial `.fmu`.
+//! The archive holds `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<so|dll|dylib>`
+//! for each `--lib` (`linux64` is required) and `documentation/index.html` (the Markdown page
+//! followed by a table of every variable, generated from the XML), deflate-compressed, with
+//! forward-slash names. It is written to a temporary file and renamed, so an interrupted run
+//! never leaves a partial `.fmu`.
+//!
+//! Each binary is read before it is packed, and refused unless it is what its platform's
+//! importers load anywhere (see [`binaries`]) and exports the FMI functions of the `linux64`
+//! one. `--check` reads the binaries of a packaged FMU the same way and prints what it found.
 #![forbid(unsafe_code)]
 
-use std::io::Write;
+mod binaries;
+
+use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use binaries::{Binary, Platform};
 use fmu_codegen::{Checked, Kind};
 
 struct Args {
     xml: PathBuf,
-    lib: PathBuf,
+    libs: Vec<(Platform, PathBuf)>,
     doc: PathBuf,
     out: PathBuf,
 }
 
-const USAGE: &str = "usage: fmu-pack --xml modelDescription.xml --lib lib<name>.so --doc documentation.md --out <Model>.fmu";
+enum Command {
+    Pack(Args),
+    Check(PathBuf),
+}
 
-fn args() -> Result<Args, String> {
+const USAGE: &str = "usage: fmu-pack --xml modelDescription.xml --lib linux64=lib<name>.so [--lib win64=<name>.dll] [--lib darwin64=lib<name>.dylib] --doc documentation.md --out <Model>.fmu\n       fmu-pack --check <Model>.fmu";
+
+fn lib_arg(value: &str) -> Result<(Platform, PathBuf), String> {
+    let (platform, path) = value
+        .split_once('=')
+        .ok_or_else(|| format!("--lib {value:?}, expected PLATFORM=PATH\n{USAGE}"))?;
+    Ok((Platform::from_folder(platform)?, PathBuf::from(path)))
+}
+
+fn args() -> Result<Command, String> {
     let mut xml = None;
-    let mut lib = None;
+    let mut libs: Vec<(Platform, PathBuf)> = Vec::new();
     let mut doc = None;
     let mut out = None;
+    let mut check = None;
     let mut it = std::env::args_os().skip(1);
     while let Some(flag) = it.next() {
         let slot = match flag.to_str() {
             Some("--xml") => &mut xml,
-            Some("--lib") => &mut lib,
             Some("--doc") => &mut doc,
             Some("--out") => &mut out,
+            Some("--check") => &mut check,
+            Some("--lib") => {
+                let v = it
+                    .next()
+                    .ok_or_else(|| format!("--lib needs a value\n{USAGE}"))?;
+                let (platform, path) = lib_arg(&v.to_string_lossy())?;
+                if libs.iter().any(|(p, _)| *p == platform) {
+                    return Err(format!("--lib {}= given twice", platform.folder()));
+                }
+                libs.push((platform, path));
+                continue;
+            }
             Some("-h" | "--help") => return Err(USAGE.into()),
             _ => return Err(format!("unknown argument {flag:?}\n{USAGE}")),
         };
@@ -46,13 +80,21 @@ fn args() -> Result<Args, String> {
                 .ok_or_else(|| format!("{flag:?} needs a value\n{USAGE}"))?,
         ));
     }
+    if let Some(fmu) = check {
+        return Ok(Command::Check(fmu));
+    }
+    if !libs.iter().any(|(p, _)| *p == Platform::Linux64) {
+        return Err(format!("missing --lib linux64=...\n{USAGE}"));
+    }
+    // linux64 first: the others are compared with it.
+    libs.sort_by_key(|(p, _)| *p);
     let need = |v: Option<PathBuf>, name: &str| v.ok_or_else(|| format!("missing {name}\n{USAGE}"));
-    Ok(Args {
+    Ok(Command::Pack(Args {
         xml: need(xml, "--xml")?,
-        lib: need(lib, "--lib")?,
+        libs,
         doc: need(doc, "--doc")?,
         out: need(out, "--out")?,
-    })
+    }))
 }
 
 fn escape(s: &str) -> String {
@@ -128,10 +170,18 @@ fn pack(a: &Args) -> Result<(), String> {
     let xml = std::fs::read_to_string(&a.xml)
         .map_err(|e| format!("cannot read {}: {e}", a.xml.display()))?;
     let checked = fmu_codegen::check(fmu_codegen::parse(&xml)?)?;
-    let lib = std::fs::read(&a.lib).map_err(|e| format!("cannot read {}: {e}", a.lib.display()))?;
-    if !lib.starts_with(b"\x7fELF") {
-        return Err(format!("{} is not an ELF shared library", a.lib.display()));
+    let mut libs = Vec::new();
+    let mut found = Vec::new();
+    for (platform, path) in &a.libs {
+        let data =
+            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        found.push(
+            binaries::inspect(*platform, &checked.model_identifier, &data)
+                .map_err(|e| format!("{}: {e}", path.display()))?,
+        );
+        libs.push((platform.entry(&checked.model_identifier), data));
     }
+    binaries::same_exports(&found)?;
     let markdown = std::fs::read_to_string(&a.doc)
         .map_err(|e| format!("cannot read {}: {e}", a.doc.display()))?;
     let html = documentation(&checked, &markdown);
@@ -147,20 +197,16 @@ fn pack(a: &Args) -> Result<(), String> {
     let opts = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let lib_name = format!("binaries/linux64/{}.so", checked.model_identifier);
-    let entries: [(&str, &[u8]); 3] = [
-        ("modelDescription.xml", xml.as_bytes()),
-        (&lib_name, &lib),
-        ("documentation/index.html", html.as_bytes()),
-    ];
+    let mut entries: Vec<(&str, &[u8], u32)> =
+        vec![("modelDescription.xml", xml.as_bytes(), 0o644)];
+    entries.extend(
+        libs.iter()
+            .map(|(name, data)| (name.as_str(), &data[..], 0o755)),
+    );
+    entries.push(("documentation/index.html", html.as_bytes(), 0o644));
     let write = |zip: &mut zip::ZipWriter<std::fs::File>| -> Result<(), zip::result::ZipError> {
-        for (name, data) in entries {
-            let o = if name.ends_with(".so") {
-                opts.unix_permissions(0o755)
-            } else {
-                opts
-            };
-            zip.start_file(name, o)?;
+        for (name, data, mode) in entries {
+            zip.start_file(name, opts.unix_permissions(mode))?;
             zip.write_all(data)?;
         }
         Ok(())
@@ -173,11 +219,80 @@ fn pack(a: &Args) -> Result<(), String> {
     Ok(())
 }
 
+/// Reads every binary of a packaged FMU; one line per platform.
+fn check(fmu: &std::path::Path) -> Result<Vec<Binary>, String> {
+    let file =
+        std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+    let mut zip = zip::ZipArchive::new(file)
+        .map_err(|e| format!("{}: not a zip archive: {e}", fmu.display()))?;
+    let mut read = |name: &str| -> Result<Option<Vec<u8>>, String> {
+        let mut entry = match zip.by_name(name) {
+            Ok(e) => e,
+            Err(zip::result::ZipError::FileNotFound) => return Ok(None),
+            Err(e) => return Err(format!("{}: cannot read {name}: {e}", fmu.display())),
+        };
+        let mut data = Vec::new();
+        entry
+            .read_to_end(&mut data)
+            .map_err(|e| format!("{}: cannot read {name}: {e}", fmu.display()))?;
+        Ok(Some(data))
+    };
+    let xml = read("modelDescription.xml")?
+        .ok_or_else(|| format!("{}: no modelDescription.xml", fmu.display()))?;
+    let checked = fmu_codegen::check(fmu_codegen::parse(&String::from_utf8_lossy(&xml))?)?;
+    let id = &checked.model_identifier;
+    let mut found = Vec::new();
+    for platform in Platform::ALL {
+        if let Some(data) = read(&platform.entry(id))? {
+            found.push(binaries::inspect(platform, id, &data)?);
+        }
+    }
+    let expected: Vec<String> = Platform::ALL.iter().map(|p| p.entry(id)).collect();
+    for name in zip.file_names() {
+        if name.starts_with("binaries/")
+            && !name.ends_with('/')
+            && !expected.iter().any(|e| e == name)
+        {
+            return Err(format!(
+                "{}: {name} is not the binary of a known platform, expected one of {expected:?}",
+                fmu.display()
+            ));
+        }
+    }
+    if found.first().map(|b| b.platform) != Some(Platform::Linux64) {
+        return Err(format!(
+            "{}: no {}",
+            fmu.display(),
+            Platform::Linux64.entry(id)
+        ));
+    }
+    binaries::same_exports(&found).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    Ok(found)
+}
+
 fn main() -> ExitCode {
-    let result = args().and_then(|a| {
-        pack(&a)?;
-        println!("{}", a.out.display());
-        Ok::<_, String>(())
+    let result = args().and_then(|command| match command {
+        Command::Pack(a) => {
+            pack(&a)?;
+            println!("{}", a.out.display());
+            Ok(())
+        }
+        Command::Check(fmu) => {
+            for b in check(&fmu)? {
+                println!(
+                    "{}: {}, {} FMI functions{}",
+                    b.platform.folder(),
+                    b.format,
+                    b.fmi_exports.len(),
+                    if b.libraries.is_empty() {
+                        String::new()
+                    } else {
+                        format!(", links {}", b.libraries.join(" "))
+                    }
+                );
+            }
+            Ok(())
+        }
     });
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,108 @@
+//! The Windows build of `touchdown-cosim` under Wine, coupling the packaged FMUs' win64 DLLs,
+//! against the Linux build on their linux64 binaries: the same co-simulations must give the
+//! same classes at every communication point and the same Reals to round-off.
+//!
+//! Run by `scripts/test-windows`, which builds the Windows master and names it in
+//! TOUCHDOWN_WINDOWS_COSIM; the Linux master is `target/release/touchdown-cosim` and the FMUs
+//! are those of `target/fmu` (both from `scripts/build-fmus`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Relative difference, against the largest magnitude of the column, that still counts as
+/// round-off (the two builds use different compilers and C libraries for sin, cos, exp).
+const ROUND_OFF: f64 = 1e-9;
+
+struct Csv {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+fn read_csv(path: &Path) -> Csv {
+    let text = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    Csv { header, rows }
+}
+
+fn co_simulate(command: &mut Command, name: &str, csv: &Path) {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let out = command
+        .current_dir(&root)
+        .args(["--scenario", name, "--stop-time", "0.6", "--csv"])
+        .arg(csv)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot start {command:?}: {e}"));
+    assert!(
+        out.status.success(),
+        "{command:?} failed: {}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+#[ignore = "needs the Windows master and Wine: scripts/test-windows runs it"]
+fn windows_master_on_the_win64_dlls_matches_linux() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let exe = std::env::var_os("TOUCHDOWN_WINDOWS_COSIM")
+        .map(PathBuf::from)
+        .expect("TOUCHDOWN_WINDOWS_COSIM names touchdown-cosim.exe (scripts/test-windows)");
+    let wine = std::env::var_os("TOUCHDOWN_WINE").unwrap_or_else(|| "/usr/lib/wine/wine64".into());
+    let linux = root.join("target/release/touchdown-cosim");
+    assert!(
+        linux.exists(),
+        "{} is missing: run scripts/build-fmus first",
+        linux.display()
+    );
+    let dir = std::env::temp_dir().join(format!("touchdown-windows-master-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["pendulum_reference", "full_rub_seized_race"] {
+        let on_linux = dir.join(format!("{name}.linux.csv"));
+        let on_windows = dir.join(format!("{name}.windows.csv"));
+        co_simulate(&mut Command::new(&linux), name, &on_linux);
+        co_simulate(Command::new(&wine).arg(&exe), name, &on_windows);
+        let (a, b) = (read_csv(&on_linux), read_csv(&on_windows));
+        assert_eq!(a.header, b.header, "{name}: columns");
+        assert_eq!(a.rows.len(), b.rows.len(), "{name}: rows");
+        assert_eq!(a.rows.len(), 6001, "{name}: rows");
+        for (c, column) in a.header.iter().enumerate() {
+            let integer = column == "orbit_class" || column == "orbit_truth";
+            if integer {
+                for (k, (ra, rb)) in a.rows.iter().zip(&b.rows).enumerate() {
+                    assert_eq!(ra[c], rb[c], "{name}: {column} at row {k} (time {})", ra[0]);
+                }
+                continue;
+            }
+            let parse = |s: &str| -> f64 {
+                s.parse()
+                    .unwrap_or_else(|_| panic!("{name}: {column} = {s:?}, expected a number"))
+            };
+            let (mut scale, mut worst, mut differing) = (0.0f64, 0.0f64, 0usize);
+            for (ra, rb) in a.rows.iter().zip(&b.rows) {
+                let (x, y) = (parse(&ra[c]), parse(&rb[c]));
+                scale = scale.max(x.abs()).max(y.abs());
+                worst = worst.max((x - y).abs());
+                differing += usize::from(x.to_bits() != y.to_bits());
+            }
+            println!(
+                "{name}: {column}: {differing} of {} values differ, largest difference {worst:e} (largest magnitude {scale:e})",
+                a.rows.len()
+            );
+            assert!(
+                worst <= ROUND_OFF * scale,
+                "{name}: {column} differs by {worst:e}, more than round-off ({ROUND_OFF:e} of {scale:e})"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -149,7 +149,7 @@ fn binaries_that_break_a_rule_are_refused() {
     assert!(e.contains("install name"), "{e}");
     let e = pack_refuses(
         "darwin64",
-        &patched(&dylib, b"/usr/lib/libSystem.B", b"/opt/lib/libSystemB"),
+        &patched(&dylib, b"/usr/lib/libSystem.B", b"/opt/lib/libSystem.B"),
         &tmp,
     );
     assert!(e.contains("libSystem.B.dylib only"), "{e}");

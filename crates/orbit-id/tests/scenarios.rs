@@ -106,70 +106,56 @@ struct Installation {
 
 const OFF: f64 = 0.106_066_017_178_006_11; // 0.15 / √2
 
+/// The perfect installation; each entry of [`INSTALLATIONS`] says only how it departs from it.
+const PERFECT: Installation = Installation {
+    name: "perfect",
+    clearance_factor: 1.0,
+    offset: (0.0, 0.0),
+    gains: (1.0, 1.0),
+    runout: 0.0,
+    wear: 0.0,
+};
+
 const INSTALLATIONS: [Installation; 10] = [
     Installation {
         name: "wear 0.2 c",
-        clearance_factor: 1.0,
-        offset: (0.0, 0.0),
-        gains: (1.0, 1.0),
-        runout: 0.0,
         wear: 0.2,
+        ..PERFECT
     },
     Installation {
         name: "clearance -20 %",
         clearance_factor: 0.8,
-        offset: (0.0, 0.0),
-        gains: (1.0, 1.0),
-        runout: 0.0,
-        wear: 0.0,
+        ..PERFECT
     },
     Installation {
         name: "clearance +20 %",
         clearance_factor: 1.2,
-        offset: (0.0, 0.0),
-        gains: (1.0, 1.0),
-        runout: 0.0,
-        wear: 0.0,
+        ..PERFECT
     },
     Installation {
         name: "offset 0.15 c at 45°",
-        clearance_factor: 1.0,
         offset: (OFF, OFF),
-        gains: (1.0, 1.0),
-        runout: 0.0,
-        wear: 0.0,
+        ..PERFECT
     },
     Installation {
         name: "offset 0.15 c at 225°",
-        clearance_factor: 1.0,
         offset: (-OFF, -OFF),
-        gains: (1.0, 1.0),
-        runout: 0.0,
-        wear: 0.0,
+        ..PERFECT
     },
     Installation {
         name: "gains 0.9/1.1",
-        clearance_factor: 1.0,
-        offset: (0.0, 0.0),
         gains: (0.9, 1.1),
-        runout: 0.0,
-        wear: 0.0,
+        ..PERFECT
     },
     Installation {
         name: "gains 1.1/0.9",
-        clearance_factor: 1.0,
-        offset: (0.0, 0.0),
         gains: (1.1, 0.9),
-        runout: 0.0,
-        wear: 0.0,
+        ..PERFECT
     },
     Installation {
         name: "runout 0.05 c",
-        clearance_factor: 1.0,
-        offset: (0.0, 0.0),
-        gains: (1.0, 1.0),
         runout: 0.05,
-        wear: 0.0,
+        ..PERFECT
     },
     Installation {
         name: "all, clearance -20 %, offset at 45°",
@@ -177,7 +163,7 @@ const INSTALLATIONS: [Installation; 10] = [
         offset: (OFF, OFF),
         gains: (0.9, 1.1),
         runout: 0.05,
-        wear: 0.0,
+        ..PERFECT
     },
     Installation {
         name: "all, clearance +20 %, offset at 135°",
@@ -185,7 +171,7 @@ const INSTALLATIONS: [Installation; 10] = [
         offset: (-OFF, OFF),
         gains: (0.9, 1.1),
         runout: 0.05,
-        wear: 0.0,
+        ..PERFECT
     },
 ];
 

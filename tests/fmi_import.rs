@@ -8,20 +8,6 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiStatus;
 use touchdown_cosim::{Config, Unit, read_start_values, run};
 
-fn fmu_dir() -> PathBuf {
-    let dir = std::env::var_os("TOUCHDOWN_FMU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu"));
-    for f in ["RotorTdb.fmu", "OrbitIdentifier.fmu"] {
-        assert!(
-            dir.join(f).exists(),
-            "{} is missing: run scripts/build-fmus first",
-            dir.join(f).display()
-        );
-    }
-    dir
-}
-
 fn scenario(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
@@ -30,7 +16,7 @@ fn scenario(name: &str) -> PathBuf {
 
 #[test]
 fn both_fmus_open_and_step_alone() {
-    let dir = fmu_dir();
+    let dir = fixtures::packaged_fmu_dir();
     for name in ["RotorTdb", "OrbitIdentifier"] {
         let mut u = Unit::open(&dir.join(format!("{name}.fmu")), "alone").unwrap();
         let i = u.instance();
@@ -49,7 +35,7 @@ fn both_fmus_open_and_step_alone() {
 
 #[test]
 fn coupled_run_through_the_fmi_crate_identifies_each_principle_scenario() {
-    let dir = fmu_dir();
+    let dir = fixtures::packaged_fmu_dir();
     for (name, clearance) in [
         ("pendulum_reference", 2.5e-4),
         ("full_rub_seized_race", 2.5e-4),
@@ -72,7 +58,7 @@ fn coupled_run_through_the_fmi_crate_identifies_each_principle_scenario() {
 
 #[test]
 fn fmu_state_through_the_fmi_crate() {
-    let dir = fmu_dir();
+    let dir = fixtures::packaged_fmu_dir();
     let mut u = Unit::open(&dir.join("RotorTdb.fmu"), "state").unwrap();
     let x = [u.real_ref("x").unwrap(), u.real_ref("y").unwrap()];
     let i = u.instance();

@@ -4,35 +4,16 @@
 //! Needs `scripts/build-fmus` first (or TOUCHDOWN_FMU_DIR pointing at the packaged FMUs).
 
 use std::io::{BufRead, BufReader, Write};
-use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use serde_json::{Value, json};
 
 const BIN: &str = env!("CARGO_BIN_EXE_touchdown-cosim");
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn fmu_dir() -> PathBuf {
-    let dir = std::env::var_os("TOUCHDOWN_FMU_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("target/fmu"));
-    for f in ["RotorTdb.fmu", "OrbitIdentifier.fmu"] {
-        assert!(
-            dir.join(f).exists(),
-            "{} is missing: run scripts/build-fmus first",
-            dir.join(f).display()
-        );
-    }
-    dir
-}
-
 /// The start values of a reference scenario, with sensor noise and installation
 /// imperfections on top (values with 17 significant digits, as a study writes them).
 fn imperfect(scenario: &str) -> Value {
-    let text = std::fs::read_to_string(repo().join(format!("scenarios/{scenario}.json"))).unwrap();
+    let text = std::fs::read_to_string(fixtures::repo().join(format!("scenarios/{scenario}.json"))).unwrap();
     let mut v: Value = serde_json::from_str(&text).unwrap();
     let extra = json!({
         "sensor_noise_std": 1.4142135623730951e-05,
@@ -52,7 +33,7 @@ fn imperfect(scenario: &str) -> Value {
 fn serve(lines: &[String]) -> (Value, Vec<Value>) {
     let mut child = Command::new(BIN)
         .args(["serve", "--fmu-dir"])
-        .arg(fmu_dir())
+        .arg(fixtures::packaged_fmu_dir())
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .spawn()
@@ -219,7 +200,7 @@ fn a_point_equals_the_one_shot_run_of_the_same_start_values() {
         .arg("--params")
         .arg(&params)
         .arg("--fmu-dir")
-        .arg(fmu_dir())
+        .arg(fixtures::packaged_fmu_dir())
         .args(["--stop-time", "0.7", "--csv"])
         .arg(&csv)
         .stdout(Stdio::null())

@@ -234,6 +234,8 @@
       <Real start="0.0" min="0" max="1e-3" unit="m"/></ScalarVariable>
     <!-- 91 --><ScalarVariable name="sensor_runout_phase" valueReference="1063" causality="parameter" variability="fixed" description="Phase of the sensor runout relative to the rotor angle θ_r.">
       <Real start="0.0" min="-1e3" max="1e3" unit="rad"/></ScalarVariable>
+    <!-- 92 --><ScalarVariable name="dense_output" valueReference="1064" causality="parameter" variability="fixed" description="true: the integrator keeps its own step across communication points while amb_force_x and amb_force_y stay the same, and a point inside a step is read from the step's Dormand–Prince continuous extension (within the integrator tolerance of stepping to it); false: every communication point ends an integrator step.">
+      <Boolean start="true"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

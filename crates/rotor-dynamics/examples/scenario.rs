@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use fixtures::scenarios;
-use rotor_dynamics::Plant;
+use rotor_dynamics::{Plant, PlantParams};
 
 fn run_csv(name: &str, out: &str, dt: f64) -> Result<(), String> {
     let sc = scenarios::by_name(name).ok_or_else(|| {
@@ -69,36 +69,55 @@ fn run_csv(name: &str, out: &str, dt: f64) -> Result<(), String> {
     Ok(())
 }
 
+/// Best of three wall times of the scenario at communication step `step`, reading the outputs
+/// at every point, and the integrator steps taken.
+fn timed(sc: &scenarios::Scenario, dense_output: bool, step: f64) -> Result<(f64, u64), String> {
+    let mut best = f64::INFINITY;
+    let mut steps = 0;
+    for _ in 0..3 {
+        let params = PlantParams {
+            dense_output,
+            ..sc.params()
+        };
+        let mut plant = Plant::new(params).map_err(|e| e.to_string())?;
+        let n = (sc.stop_time / step).round() as usize;
+        let t0 = Instant::now();
+        for i in 1..=n {
+            plant
+                .advance_to(i as f64 * step)
+                .map_err(|e| format!("{}: {e}", sc.name))?;
+            std::hint::black_box(plant.outputs());
+        }
+        best = best.min(t0.elapsed().as_secs_f64());
+        let s = plant.step_stats();
+        steps = s.accepted + s.rejected;
+    }
+    Ok((best, steps))
+}
+
 fn rtf(step: f64) -> Result<(), String> {
-    println!("communication step {step} s; real-time factor = simulated time / wall time");
     println!(
-        "{:<30} {:>8} {:>10} {:>10} {:>10}",
-        "scenario", "sim [s]", "wall [ms]", "RTF", "steps/s"
+        "communication step {step} s; real-time factor = simulated time / wall time, with the \
+         dense output (the default) and with every point ending a step (dense_output = false)"
+    );
+    println!(
+        "{:<30} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8}",
+        "scenario", "sim [s]", "wall [ms]", "RTF", "steps/s", "RTF land", "steps/s", "ratio"
     );
     for sc in scenarios::all() {
-        let mut best = f64::INFINITY;
-        let mut steps = 0;
-        for _ in 0..3 {
-            let mut plant = Plant::new(sc.params()).map_err(|e| e.to_string())?;
-            let n = (sc.stop_time / step).round() as usize;
-            let t0 = Instant::now();
-            for i in 1..=n {
-                plant
-                    .advance_to(i as f64 * step)
-                    .map_err(|e| format!("{}: {e}", sc.name))?;
-                std::hint::black_box(plant.outputs());
-            }
-            best = best.min(t0.elapsed().as_secs_f64());
-            let s = plant.step_stats();
-            steps = s.accepted + s.rejected;
-        }
+        let (dense, dense_steps) = timed(&sc, true, step)?;
+        let (land, land_steps) = timed(&sc, false, step)?;
+        let per_s = |n: u64| n as f64 / sc.stop_time;
         println!(
-            "{:<30} {:>8.2} {:>10.2} {:>10.0} {:>10.0}",
+            "{:<30} {:>8.2} {:>10.2} {:>10.0} {:>10.0} {:>10.0} {:>10.0} {:>8.2}",
             sc.name,
             sc.stop_time,
-            best * 1e3,
-            sc.stop_time / best,
-            steps as f64 / sc.stop_time
+            dense * 1e3,
+            sc.stop_time / dense,
+            per_s(dense_steps),
+            sc.stop_time / land,
+            per_s(land_steps),
+            land / dense
         );
     }
     Ok(())

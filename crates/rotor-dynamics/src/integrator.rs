@@ -15,11 +15,13 @@
 //! `|err_i| / (atol_i + rtol · max(|y_i|, |y_new_i|))` with the per-component absolute
 //! tolerances of [`Tolerances::new`]; a step is accepted when it is at most 1.
 //!
-//! After an accepted step the stages `k1 … k7` of that step stay in the stepper until the next
-//! call (the first stage of the next step is copied from `k7` only then): Dormand and Prince's
-//! continuous extension interpolates inside the step from these, the step's start and length
-//! ([`AcceptedStep`]) and the state at its start (which the step overwrites: a dense output
-//! would keep a copy).
+//! After an accepted step the stages `k1 … k7` of that step and the state at its start stay in
+//! the stepper until the next call (the first stage of the next step is copied from `k7` only
+//! then): [`Stepper::dense`] builds from them Dormand and Prince's continuous extension of the
+//! step ([`DenseStep`]), a polynomial that gives the state anywhere inside the step to the
+//! order of the method (Hairer, Nørsett and Wanner, *Solving Ordinary Differential Equations
+//! I*, section II.6). [`Stepper::restart`] puts the stepper back at the start of such a step
+//! with the step control it had there.
 
 use serde::{Deserialize, Serialize};
 
@@ -51,6 +53,13 @@ const B3: f64 = 500.0 / 1113.0;
 const B4: f64 = 125.0 / 192.0;
 const B5: f64 = -2187.0 / 6784.0;
 const B6: f64 = 11.0 / 84.0;
+// Continuous extension (dense output) of Dormand & Prince, as in Hairer's DOPRI5.
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
 // Error coefficients: b (5th order) − b* (4th order).
 const E1: f64 = 71.0 / 57600.0;
 const E3: f64 = -71.0 / 16695.0;
@@ -187,6 +196,81 @@ pub(crate) struct AcceptedStep {
     pub landed: bool,
     /// The contact at its end.
     pub end: ContactState,
+    /// The step control at its start (what [`Stepper::restart`] goes back to).
+    pub control: Control,
+}
+
+/// What the step-size control remembers between steps.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Control {
+    /// Proposed next step \[s\].
+    pub h: f64,
+    /// Error norm of the last accepted step (PI controller memory).
+    pub err_old: f64,
+}
+
+impl Control {
+    /// Checks a decoded step control: the name, value and expectation of the first part that
+    /// no stepper reaches.
+    pub fn check(&self) -> Result<(), (&'static str, f64, String)> {
+        if !(self.h.is_finite() && self.h > 0.0) {
+            return Err(("proposed step", self.h, "a finite step > 0 s".into()));
+        }
+        if !(self.err_old.is_finite() && self.err_old >= ERROR_MEMORY_FLOOR) {
+            return Err((
+                "previous error norm",
+                self.err_old,
+                format!("a finite value >= {ERROR_MEMORY_FLOOR:e}"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Dormand and Prince's continuous extension of one accepted step: the state anywhere in
+/// `[t0, t0 + h]` from five coefficient vectors, `y(t0 + θh) = r0 + θ(r1 + (1−θ)(r2 +
+/// θ(r3 + (1−θ) r4)))`, exact at both ends (to rounding at the far one) and accurate to fourth
+/// order inside.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct DenseStep {
+    /// Start of the step \[s\].
+    pub t0: f64,
+    /// Its length \[s\].
+    pub h: f64,
+    /// The coefficients; `r[0]` is the state at `t0`.
+    pub r: [State; 5],
+}
+
+impl DenseStep {
+    /// The state at `t` (meant for `t0 ≤ t ≤ t0 + h`). No allocation.
+    #[inline]
+    pub fn at(&self, t: f64) -> State {
+        let s = (t - self.t0) / self.h;
+        let s1 = 1.0 - s;
+        let r = &self.r;
+        r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
+    }
+
+    /// The state at the start of the step.
+    pub fn start(&self) -> &State {
+        &self.r[0]
+    }
+
+    /// Checks a decoded step: finite start, a finite length > 0 and finite coefficients.
+    pub fn check(&self) -> Result<(), (&'static str, f64, String)> {
+        if !(self.t0.is_finite() && self.t0 >= 0.0) {
+            return Err(("pending step start", self.t0, "a finite time >= 0 s".into()));
+        }
+        if !(self.h.is_finite() && self.h > 0.0) {
+            return Err(("pending step length", self.h, "a finite step > 0 s".into()));
+        }
+        for r in &self.r {
+            if let Some((_, v)) = first_non_finite(r) {
+                return Err(("pending step coefficient", v, "a finite value".into()));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Why a step was rejected.
@@ -236,6 +320,9 @@ pub(crate) struct Stepper {
     /// The end of the last step tried.
     #[serde(skip)]
     y_trial: State,
+    /// The start of the last step accepted.
+    #[serde(skip)]
+    y_start: State,
     /// Where the first stage of the next step is.
     #[serde(skip)]
     fsal: Fsal,
@@ -259,6 +346,7 @@ impl Stepper {
             stats: StepStats::default(),
             k: no_stages(),
             y_trial: State::zeros(),
+            y_start: State::zeros(),
             fsal: Fsal::Stale,
             rejected_last: false,
         }
@@ -283,17 +371,43 @@ impl Stepper {
     /// Checks the step control of a decoded stepper: the name, value and expectation of the
     /// first part that no stepper reaches.
     pub fn check(&self) -> Result<(), (&'static str, f64, String)> {
-        if !(self.h.is_finite() && self.h > 0.0) {
-            return Err(("proposed step", self.h, "a finite step > 0 s".into()));
+        self.control().check()
+    }
+
+    /// The step control now.
+    fn control(&self) -> Control {
+        Control {
+            h: self.h,
+            err_old: self.err_old,
         }
-        if !(self.err_old.is_finite() && self.err_old >= ERROR_MEMORY_FLOOR) {
-            return Err((
-                "previous error norm",
-                self.err_old,
-                format!("a finite value >= {ERROR_MEMORY_FLOOR:e}"),
-            ));
+    }
+
+    /// The continuous extension of the step `a` just accepted (valid until the next call of
+    /// [`Stepper::step`]). Five vector combinations, no evaluation of the right-hand side.
+    pub fn dense(&self, a: &AcceptedStep) -> DenseStep {
+        let k = &self.k;
+        let h = a.h;
+        let y0 = self.y_start;
+        let dy = self.y - y0;
+        let r2 = k[0] * h - dy;
+        let r3 = dy - k[STAGES - 1] * h - r2;
+        let r4 = (k[0] * D1 + k[2] * D3 + k[3] * D4 + k[4] * D5 + k[5] * D6 + k[6] * D7) * h;
+        DenseStep {
+            t0: a.t0,
+            h,
+            r: [y0, dy, r2, r3, r4],
         }
-        Ok(())
+    }
+
+    /// Puts the stepper back at time `t` in state `y` with the step control `control` (the
+    /// start of an accepted step and the control it had there); the statistics carry on.
+    pub fn restart(&mut self, t: f64, y: State, control: Control) {
+        self.t = t;
+        self.y = y;
+        self.h = control.h;
+        self.err_old = control.err_old;
+        self.fsal = Fsal::Stale;
+        self.rejected_last = false;
     }
 
     /// Accepted and rejected steps so far.
@@ -351,9 +465,15 @@ impl Stepper {
         let (retry, why) = if err <= 1.0 {
             match limit(h, &end) {
                 None => {
-                    let t0 = self.t;
+                    let (t0, control) = (self.t, self.control());
                     self.accept(h, err, landed.then_some(t_stop));
-                    return Ok(Step::Accepted(AcceptedStep { t0, h, landed, end }));
+                    return Ok(Step::Accepted(AcceptedStep {
+                        t0,
+                        h,
+                        landed,
+                        end,
+                        control,
+                    }));
                 }
                 Some(retry) => (retry, Rejection::Limit),
             }
@@ -414,6 +534,7 @@ impl Stepper {
     /// Takes the step tried (ending on `landing` when given) and chooses the next step.
     fn accept(&mut self, h: f64, err: f64, landing: Option<f64>) {
         self.t = landing.unwrap_or(self.t + h);
+        self.y_start = self.y;
         self.y = self.y_trial;
         self.stats.accepted += 1;
         let fac = (err.max(ERROR_FLOOR).powf(ALPHA) / self.err_old.powf(BETA) / SAFETY)

@@ -186,6 +186,11 @@ pub struct PlantParams {
     /// Most integrator steps (accepted plus rejected) in one `advance_to` call \[-\],
     /// range [1, 2^31). Default 50 000 000.
     pub max_steps: u32,
+    /// `true` (default): the integrator keeps its own step across communication points while
+    /// the AMB forces stay the same and the points inside a step are read from its continuous
+    /// extension; `false`: every communication point ends an integrator step, the stepping of
+    /// earlier versions. See `docs/model.md`, section "Communication points".
+    pub dense_output: bool,
 
     // ---------------------------------------------------------------- orbit truth
     /// Length of the trailing window over which `orbit_truth` is decided \[s\],
@@ -287,6 +292,7 @@ impl Default for PlantParams {
             max_step: 1e-3,
             min_step: 1e-12,
             max_steps: 50_000_000,
+            dense_output: true,
             truth_window: 0.1,
             truth_duty_threshold: 0.9,
             truth_whirl_turns: 1.0,

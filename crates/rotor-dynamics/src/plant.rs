@@ -1,6 +1,16 @@
 //! The plant: settings (the parameters and what is derived from them) and state (what
-//! evolves), stepped exactly to the communication points by the Dormand–Prince stepper of the
-//! `integrator` module; `docs/model.md`, section "Integration".
+//! evolves), stepped by the Dormand–Prince stepper of the `integrator` module;
+//! `docs/model.md`, section "Integration".
+//!
+//! # Communication points
+//!
+//! With `dense_output` (the default) the integration keeps its own step while the AMB forces
+//! stay what it assumed: the step that ends past a communication point stays pending, and the
+//! point is read from its continuous extension (the state, the contact there, the truth window
+//! up to there). When the forces change, a pending step is taken back: the integration goes
+//! back to its start and steps to the point under the old forces, ending a step there, and the
+//! new forces act from there; that communication step then ends a step on its end point too.
+//! Without `dense_output` every communication point ends a step.
 //!
 //! # Contact onset and loss
 //!
@@ -21,15 +31,18 @@
 //! # Saved state
 //!
 //! A plant serialises as its format ([`SNAPSHOT_FORMAT`]), its parameters and what evolves:
-//! time, continuous state, step-size control, discrete memory (AMB forces, impact velocity,
-//! race lock), the unwrapped contact angle, the truth window's bins, the noise generator and
-//! the current noise draws. Everything derived from the parameters (model constants,
+//! the integration's time, continuous state and step-size control, its discrete memory (AMB
+//! forces assumed, impact velocity, race lock), the AMB forces set for the next step, the
+//! pending step (its continuous extension, the communication time in it, the state there and
+//! the step control at its start), the unwrapped contact angle, the truth window's bins, the
+//! noise generator and the current noise draws. Everything derived from the parameters (model constants,
 //! tolerances, step limits, the truth rule) is rebuilt from them when it is deserialised,
 //! and the first stage of the next step is evaluated again from the state, so a restored
 //! plant continues bit for bit. The parameters come with the state, so a state always meets
 //! the parameters it evolved under; bytes altered on the way may still pair them wrongly or
-//! carry invalid values, which [`Plant::check_restored`] refuses (see there). `Clone` copies
-//! everything, derived constants included.
+//! carry invalid values, which [`Plant::check_restored`] refuses (see there). The contact at
+//! the communication time is evaluated again from the state. `Clone` copies everything,
+//! derived constants included.
 
 use core::f64::consts::TAU;
 use core::fmt;
@@ -38,15 +51,18 @@ use orbit_class::OrbitClass;
 use serde::{Deserialize, Serialize};
 
 pub use crate::integrator::StepStats;
-use crate::integrator::{AcceptedStep, Step, StepError, Stepper, Tolerances, first_non_finite};
+use crate::integrator::{
+    AcceptedStep, Control, DenseStep, Step, StepError, Stepper, Tolerances, first_non_finite,
+};
 use crate::model::{ContactState, Discrete, ITH, ITI, ITR, IVX, IVY, IW, IWI, IX, IXH, IY, IYH};
 use crate::model::{Model, N, State};
 use crate::params::{ParamError, PlantParams};
 use crate::rng::NoiseRng;
 use crate::truth::{TruthRule, TruthWindow, WindowStats};
 
-/// Serialisation format version of [`Plant`]. 2: derived constants are no longer saved.
-pub const SNAPSHOT_FORMAT: u32 = 2;
+/// Serialisation format version of [`Plant`]. 2: derived constants are no longer saved. 3: the
+/// inputs for the next step and the pending dense step are saved.
+pub const SNAPSHOT_FORMAT: u32 = 3;
 
 /// Steps per shortest contact period allowed across a change of contact state.
 const STEPS_PER_CONTACT_PERIOD: f64 = 50.0;
@@ -320,17 +336,52 @@ impl ContactAngle {
     }
 }
 
-/// What evolves: the stepper (time, continuous state, step control), discrete memory, the
-/// contact angle, the truth window, the noise generator and the current noise draws.
+/// What evolves: the stepper (the integration's time, continuous state and step control),
+/// its discrete memory, the inputs for the next step, the pending dense step, the contact
+/// angle, the truth window, the noise generator and the current noise draws.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct PlantState {
+    /// The integration: at the communication time, or at the end of the pending step.
     stepper: Stepper,
+    /// The discrete memory of the integration, with the AMB forces it assumes.
     disc: Discrete,
+    /// The AMB forces set for the next step \[N\].
+    inputs: [f64; 2],
+    /// The step the integration took past the communication time, if it did.
+    pending: Option<Pending>,
     angle: ContactAngle,
     truth: TruthWindow,
     rng: NoiseRng,
     noise_x: f64,
     noise_y: f64,
+    /// The contact at the communication time (derived from the state, not saved).
+    #[serde(skip)]
+    contact: ContactState,
+}
+
+/// An accepted step that ends after the communication time: the communication time inside it,
+/// the state there from the step's continuous extension, and the step control at the step's
+/// start to go back to when the inputs change.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Pending {
+    step: DenseStep,
+    /// The communication time, `step.t0 <= t <` the integration's time \[s\].
+    t: f64,
+    /// The state at `t`.
+    y: State,
+    /// The step control at `step.t0`.
+    control: Control,
+}
+
+/// How [`Plant::step_to`] steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Run {
+    /// The last step ends on the time.
+    Land,
+    /// The steps take their own length; the one that covers the time becomes pending.
+    Past,
+    /// As `Land`, recording nothing: the time was recorded before (going back).
+    Replay,
 }
 
 /// The rotor–TDB plant. `Clone` is a complete snapshot; serde gives the saved state (see the
@@ -377,10 +428,12 @@ impl<'de> Deserialize<'de> for Plant {
                 saved.format
             )));
         }
-        Ok(Plant {
+        let mut plant = Plant {
             settings: Settings::derive(saved.params),
             state: saved.state,
-        })
+        };
+        plant.state.contact = plant.contact_now();
+        Ok(plant)
     }
 }
 
@@ -414,16 +467,20 @@ impl Plant {
         let mut rng = NoiseRng::new(p.noise_seed);
         let (nx, ny) = rng.normal_pair();
         let mut angle = ContactAngle::default();
-        angle.follow(&settings.model.contact(&y, &disc));
+        let contact = settings.model.contact(&y, &disc);
+        angle.follow(&contact);
         let h0 = (settings.h_switch * FIRST_STEP_FRACTION).min(FIRST_STEP_MAX);
         let state = PlantState {
             stepper: Stepper::new(y, h0),
             disc,
+            inputs: [0.0, 0.0],
+            pending: None,
             angle,
             truth: TruthWindow::new(),
             rng,
             noise_x: p.sensor_noise_std * nx,
             noise_y: p.sensor_noise_std * ny,
+            contact,
         };
         Ok(Plant { settings, state })
     }
@@ -435,7 +492,9 @@ impl Plant {
 
     /// Checks a plant decoded from bytes that may have been altered: its parameters must be
     /// valid, and its state one that a plant with these parameters can be in — finite time
-    /// ≥ 0, state, noise draws and contact angle; a positive finite proposed step; an impact
+    /// ≥ 0, state, forces, noise draws and contact angle; a positive finite proposed step; a
+    /// pending step with a finite extension and step control, as long as the integration has
+    /// gone past its start, and the communication time inside it; an impact
     /// velocity not below `min_impact_velocity`; the race locked exactly when the parameters
     /// have it seized (locked from the start, or at `race_seize_time` once that has passed)
     /// and then not turning; the truth window not ahead of the time. A plant that passes steps
@@ -446,7 +505,7 @@ impl Plant {
         let p = &self.settings.params;
         p.validate().map_err(RestoreError::Params)?;
         let s = &self.state;
-        let t = s.stepper.time();
+        let t = self.time();
         let y = s.stepper.state();
         let refuse = |name: &'static str, value: f64, expected: String| {
             Err(RestoreError::State {
@@ -464,7 +523,37 @@ impl Plant {
         s.stepper
             .check()
             .or_else(|(name, value, expected)| refuse(name, value, expected))?;
+        if let Some(pending) = &s.pending {
+            let front = s.stepper.time();
+            let (t0, h) = (pending.step.t0, pending.step.h);
+            pending
+                .step
+                .check()
+                .and_then(|()| pending.control.check())
+                .or_else(|(name, value, expected)| refuse(name, value, expected))?;
+            if !(t0 <= t && t < front) {
+                return refuse(
+                    "t",
+                    t,
+                    format!("a time in the pending step, from {t0} s to before {front} s"),
+                );
+            }
+            if !(front <= t0 + h * (1.0 + 1e-9) && front >= t0 + h * (1.0 - 1e-9)) {
+                return refuse(
+                    "pending step length",
+                    h,
+                    format!("the step from {t0} s to the integration's time {front} s"),
+                );
+            }
+            if let Some((i, v)) = first_non_finite(&pending.y) {
+                return refuse(STATE_NAMES[i], v, "a finite value".into());
+            }
+        }
         for (name, v) in [
+            ("amb_force_x", s.inputs[0]),
+            ("amb_force_y", s.inputs[1]),
+            ("assumed amb_force_x", s.disc.amb_fx),
+            ("assumed amb_force_y", s.disc.amb_fy),
             ("noise_x", s.noise_x),
             ("noise_y", s.noise_y),
             ("unwrapped contact angle", s.angle.unwrapped),
@@ -516,21 +605,36 @@ impl Plant {
             .or_else(|(name, value, expected)| refuse(name, value, expected))
     }
 
-    /// Current time \[s\].
+    /// Current (communication) time \[s\].
     pub fn time(&self) -> f64 {
-        self.state.stepper.time()
-    }
-
-    /// Sets the AMB force on the rotor centre \[N\]; it holds until changed.
-    pub fn set_amb_force(&mut self, fx: f64, fy: f64) {
-        if fx != self.state.disc.amb_fx || fy != self.state.disc.amb_fy {
-            self.state.disc.amb_fx = fx;
-            self.state.disc.amb_fy = fy;
-            self.state.stepper.rhs_changed();
+        match &self.state.pending {
+            Some(p) => p.t,
+            None => self.state.stepper.time(),
         }
     }
 
-    /// Integrator statistics.
+    /// The time the integration has reached \[s\]: the current time, or after it the end of
+    /// the step that covers the current time (with `dense_output`).
+    pub fn integration_time(&self) -> f64 {
+        self.state.stepper.time()
+    }
+
+    /// The continuous state at the communication time.
+    fn y_now(&self) -> &State {
+        match &self.state.pending {
+            Some(p) => &p.y,
+            None => self.state.stepper.state(),
+        }
+    }
+
+    /// Sets the AMB force on the rotor centre \[N\] from the current time on; it holds until
+    /// changed.
+    pub fn set_amb_force(&mut self, fx: f64, fy: f64) {
+        self.state.inputs = [fx, fy];
+    }
+
+    /// Integrator statistics (every step tried, those a change of the inputs took back
+    /// included).
     pub fn step_stats(&self) -> StepStats {
         self.state.stepper.stats()
     }
@@ -545,7 +649,7 @@ impl Plant {
     pub fn mechanical_energy(&self) -> f64 {
         self.settings
             .model
-            .mechanical_energy(self.state.stepper.state(), &self.state.disc)
+            .mechanical_energy(self.y_now(), &self.state.disc)
     }
 
     /// Whether the inner race is locked now.
@@ -553,10 +657,9 @@ impl Plant {
         self.state.disc.race_locked
     }
 
+    /// The contact at the communication time, evaluated.
     fn contact_now(&self) -> ContactState {
-        self.settings
-            .model
-            .contact(self.state.stepper.state(), &self.state.disc)
+        self.settings.model.contact(self.y_now(), &self.state.disc)
     }
 
     /// Whether the race seizes now: it is free and `race_seize_time` (> 0) has come.
@@ -591,10 +694,17 @@ impl Plant {
         }
     }
 
-    /// Integrates exactly to `t_end` \[s\] and draws the sensor noise for the new time.
-    /// Allocates nothing. `t_end` equal to the current time (or below it by rounding,
-    /// 1e-12 relative) is a no-op. On error the state stays at the last accepted step, which
-    /// may lie before `t_end`.
+    /// Integrates to `t_end` \[s\] and draws the sensor noise for the new time. Allocates
+    /// nothing. `t_end` equal to the current time (or below it by rounding, 1e-12 relative)
+    /// is a no-op. On error the state stays at the last accepted step, which may lie before
+    /// `t_end`.
+    ///
+    /// With `dense_output`, the integration goes on at its own step past `t_end` while the
+    /// AMB forces stay what they were for the last step, and the state at `t_end` is read from
+    /// the continuous extension of the step that covers it; when the forces have changed the
+    /// step taken past the current time is taken back, the current time reached by a step
+    /// that ends on it, and the new forces act from there, `t_end` then ending a step. See
+    /// `docs/model.md`, section "Communication points".
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), PlantError> {
         if !t_end.is_finite() {
             return Err(PlantError::NonFiniteTime { t_end });
@@ -608,8 +718,8 @@ impl Plant {
             return Err(PlantError::TimeBackwards { t: t0, t_end });
         }
         for (name, value) in [
-            ("amb_force_x", self.state.disc.amb_fx),
-            ("amb_force_y", self.state.disc.amb_fy),
+            ("amb_force_x", self.state.inputs[0]),
+            ("amb_force_y", self.state.inputs[1]),
         ] {
             if !value.is_finite() {
                 return Err(PlantError::NonFiniteInput { t: t0, name, value });
@@ -626,25 +736,77 @@ impl Plant {
         Ok(())
     }
 
-    /// Steps to `t_end`: locks the race when its seizure comes (stopping a step there), keeps
-    /// the impact velocity of the damping law, limits the steps (contact angle, change of
-    /// contact state) and records every accepted step in the truth window.
+    /// Brings the communication time to `t_end`: takes the pending step back if the inputs
+    /// changed, reads what the pending step covers, then steps on.
     fn integrate(&mut self, t_end: f64) -> Result<(), PlantError> {
+        let [fx, fy] = self.state.inputs;
+        let changed = fx != self.state.disc.amb_fx || fy != self.state.disc.amb_fy;
+        if changed {
+            if self.state.pending.is_some() {
+                self.go_back()?;
+            }
+            self.state.disc.amb_fx = fx;
+            self.state.disc.amb_fy = fy;
+            self.state.stepper.rhs_changed();
+        }
+        if let Some(p) = &mut self.state.pending {
+            let t_front = self.state.stepper.time();
+            if t_end < t_front {
+                let y = p.step.at(t_end);
+                let end = self.settings.model.contact(&y, &self.state.disc);
+                let (t, start) = (p.t, self.state.contact.in_contact);
+                p.t = t_end;
+                p.y = y;
+                self.record(t, t_end - t, start, &end);
+                self.state.contact = end;
+                return Ok(());
+            }
+            // The rest of the pending step.
+            let t = p.t;
+            self.state.pending = None;
+            let end = self.contact_now();
+            self.record(t, t_front - t, self.state.contact.in_contact, &end);
+            self.state.contact = end;
+        }
+        let dense = self.settings.params.dense_output && !changed;
+        self.step_to(t_end, if dense { Run::Past } else { Run::Land })
+    }
+
+    /// Takes back the pending step: the integration goes back to the step's start and steps
+    /// to the communication time, ending a step there, under the inputs it had. What the
+    /// window recorded for the time up to there stays.
+    fn go_back(&mut self) -> Result<(), PlantError> {
+        let Some(p) = self.state.pending.take() else {
+            return Ok(());
+        };
+        self.state
+            .stepper
+            .restart(p.step.t0, *p.step.start(), p.control);
+        self.state.contact = self.contact_now();
+        self.step_to(p.t, Run::Replay)
+    }
+
+    /// Steps the integration to `t_end` (see [`Run`]): locks the race when its seizure comes
+    /// (stopping a step there), keeps the impact velocity of the damping law, limits the steps
+    /// (contact angle, change of contact state) and records the steps in the truth window.
+    fn step_to(&mut self, t_end: f64, run: Run) -> Result<(), PlantError> {
         let max_steps = self.settings.params.max_steps;
         let mut steps: u32 = 0;
-        let mut start = self.contact_now();
+        let mut start = self.state.contact;
         self.state.stepper.start_run();
-        while self.time() < t_end {
+        while self.state.stepper.time() < t_end {
             if self.seizure_due() {
                 self.lock_race();
                 start = self.contact_now();
+                self.state.contact = start;
             }
             if !start.in_contact {
                 self.state.disc.impact_velocity = start
                     .normal_velocity
                     .max(self.settings.params.min_impact_velocity);
             }
-            let (t_stop, h_max) = (self.stop_time(t_end), self.step_cap(&start));
+            let horizon = if run == Run::Past { f64::INFINITY } else { t_end };
+            let (t_stop, h_max) = (self.stop_time(horizon), self.step_cap(&start));
             let settings = &self.settings;
             let step = self
                 .state
@@ -660,17 +822,26 @@ impl Plant {
                 .map_err(|e| self.step_error(e))?;
             steps += 1;
             if let Step::Accepted(accepted) = step {
-                self.record(&start, &accepted);
-                start = accepted.end;
                 // An accepted step can still end on a state that is not finite (an overflow
                 // the scaled error norm does not see): the run ends there.
                 if let Some((i, value)) = first_non_finite(self.state.stepper.state()) {
+                    self.state.contact = accepted.end;
                     return Err(PlantError::NonFiniteState {
                         t: self.time(),
                         name: STATE_NAMES[i],
                         value,
                     });
                 }
+                if self.state.stepper.time() > t_end {
+                    // Past the communication time: read it from the step.
+                    self.keep_pending(t_end, &start, &accepted);
+                    return Ok(());
+                }
+                if run != Run::Replay {
+                    self.record(accepted.t0, accepted.h, start.in_contact, &accepted.end);
+                }
+                start = accepted.end;
+                self.state.contact = start;
             }
             if steps >= max_steps && self.time() < t_end {
                 return Err(PlantError::TooManySteps {
@@ -683,25 +854,38 @@ impl Plant {
         // Apply a seizure that falls exactly on t_end.
         if self.seizure_due() {
             self.lock_race();
+            self.state.contact = self.contact_now();
         }
         Ok(())
     }
 
-    /// Follows the contact angle to the end of an accepted step from contact `start` and adds
-    /// the step to the truth window.
-    fn record(&mut self, start: &ContactState, step: &AcceptedStep) {
-        let end = &step.end;
-        let in_contact = f64::from(u8::from(start.in_contact) + u8::from(end.in_contact));
-        let contact_dt = step.h * 0.5 * in_contact;
+    /// Keeps the step just accepted from contact `start`, which ends past `t`, as the pending
+    /// step, with the communication time `t` inside it, and records the part up to `t`.
+    fn keep_pending(&mut self, t: f64, start: &ContactState, accepted: &AcceptedStep) {
+        let step = self.state.stepper.dense(accepted);
+        let y = step.at(t);
+        let end = self.settings.model.contact(&y, &self.state.disc);
+        self.record(accepted.t0, t - accepted.t0, start.in_contact, &end);
+        self.state.contact = end;
+        self.state.pending = Some(Pending {
+            step,
+            t,
+            y,
+            control: accepted.control,
+        });
+    }
+
+    /// Follows the contact angle to contact `end` and adds the time from `t0` for `dt` to the
+    /// truth window, in contact for the part the trapezoid of the contact at its two ends
+    /// gives.
+    fn record(&mut self, t0: f64, dt: f64, start_in_contact: bool, end: &ContactState) {
+        let in_contact = f64::from(u8::from(start_in_contact) + u8::from(end.in_contact));
+        let contact_dt = dt * 0.5 * in_contact;
         self.state.angle.follow(end);
         let angle = end.in_contact.then_some(self.state.angle.unwrapped);
-        self.state.truth.record(
-            &self.settings.truth,
-            step.t0 + 0.5 * step.h,
-            step.h,
-            contact_dt,
-            angle,
-        );
+        self.state
+            .truth
+            .record(&self.settings.truth, t0 + 0.5 * dt, dt, contact_dt, angle);
     }
 
     /// The plant's error for a failed step at the current time.
@@ -736,7 +920,7 @@ impl Plant {
     /// `docs/model.md`, section "Sensors".
     fn sensor_readings(&self) -> (f64, f64) {
         let p = &self.settings.params;
-        let y = self.state.stepper.state();
+        let y = self.y_now();
         let (mut sx, mut sy) = (y[IX], y[IY]);
         if p.sensor_runout != 0.0 {
             let (s, c) = (y[ITH] + p.sensor_runout_phase).sin_cos();
@@ -754,10 +938,11 @@ impl Plant {
         )
     }
 
-    /// All outputs at the current time. Pure read.
+    /// All outputs at the current time. A pure read of what the last step left: the state,
+    /// the contact there and the truth window's statistics.
     pub fn outputs(&self) -> Outputs {
-        let y = self.state.stepper.state();
-        let cs = self.contact_now();
+        let y = self.y_now();
+        let cs = &self.state.contact;
         let ws = self.state.truth.stats();
         let (sx, sy) = self.sensor_readings();
         Outputs {
@@ -1156,7 +1341,7 @@ mod sensor_and_wear_tests {
             let (oa, ob) = (a.outputs(), b.outputs());
             assert_eq!(all_bits(&oa), all_bits(&ob));
             let s = &a.state;
-            let y = s.stepper.state();
+            let y = a.y_now();
             assert_eq!(oa.x.to_bits(), (y[IX] + s.noise_x).to_bits());
             assert_eq!(oa.y.to_bits(), (y[IY] + s.noise_y).to_bits());
             checked_zero |= oa.x_true.to_bits() == (-0.0f64).to_bits();

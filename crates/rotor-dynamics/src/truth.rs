@@ -4,9 +4,10 @@
 //!
 //! The trailing window of length `truth_window` (default 0.1 s, about three pendulum periods
 //! of the reference machine and tens of whirl turns) is kept as `TRUTH_BINS` bins in a ring
-//! buffer. After every accepted integrator step the step's duration, its time in contact
-//! (trapezoidal in the contact indicator at the step ends) and, when the step ends in
-//! contact, the *unwrapped* contact angle are added to the bin of the step's midpoint. Then
+//! buffer. After every accepted integrator step (or every part of a step between communication
+//! points read inside it) its duration, its time in contact (trapezoidal in the contact
+//! indicator at its ends) and, when it ends in contact, the *unwrapped* contact angle are added
+//! to the bin of its midpoint. Then
 //!
 //! - no contact at all in the window → `NoTouchdown` (0);
 //! - contact duty (time in contact / window time) below `truth_duty_threshold` (default 0.9)
@@ -20,7 +21,10 @@
 //! backward whirl). See `docs/model.md`, section "Truth".
 //!
 //! `TruthRule` holds what the parameters fix (bin width, thresholds), `TruthWindow` the
-//! bins that fill as the plant steps.
+//! bins that fill as the plant steps. The window keeps the sums over its older bins (all but
+//! the newest), taken again only when the newest bin moves on, so that its statistics cost a
+//! combination of two bins however often they are read; they are bit for bit the walk over
+//! all bins from the oldest.
 
 use orbit_class::OrbitClass;
 use serde::{Deserialize, Serialize};
@@ -89,10 +93,75 @@ impl TruthRule {
 
 /// The trailing window: a ring of `TRUTH_BINS` bins, `current` the index of the newest.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(from = "SavedWindow")]
 pub(crate) struct TruthWindow {
+    bins: Vec<Bin>,
+    current: i64,
+    /// The bins but the newest, summed from the oldest (rebuilt from the bins, not saved).
+    #[serde(skip)]
+    older: Sums,
+}
+
+/// What a saved window holds.
+#[derive(Deserialize)]
+struct SavedWindow {
     #[serde(deserialize_with = "exactly_the_bins")]
     bins: Vec<Bin>,
     current: i64,
+}
+
+impl From<SavedWindow> for TruthWindow {
+    fn from(w: SavedWindow) -> TruthWindow {
+        let mut window = TruthWindow {
+            bins: w.bins,
+            current: w.current,
+            older: Sums::default(),
+        };
+        window.rebuild();
+        window
+    }
+}
+
+/// Running sums over bins taken from the oldest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Sums {
+    time: f64,
+    contact_time: f64,
+    lo: f64,
+    hi: f64,
+    first: Option<f64>,
+    last: f64,
+}
+
+impl Default for Sums {
+    fn default() -> Self {
+        Sums {
+            time: 0.0,
+            contact_time: 0.0,
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+            first: None,
+            last: 0.0,
+        }
+    }
+}
+
+impl Sums {
+    /// The sums with bin `b` (newer than all before) added.
+    #[inline]
+    fn add(mut self, b: &Bin) -> Sums {
+        self.time += b.time;
+        self.contact_time += b.contact_time;
+        if b.has_angle {
+            self.lo = self.lo.min(b.angle_min);
+            self.hi = self.hi.max(b.angle_max);
+            if self.first.is_none() {
+                self.first = Some(b.first_angle);
+            }
+            self.last = b.last_angle;
+        }
+        self
+    }
 }
 
 /// Decodes the bins, refusing any other number than `TRUTH_BINS` (the ring is indexed modulo
@@ -115,7 +184,24 @@ impl TruthWindow {
         TruthWindow {
             bins: vec![Bin::default(); TRUTH_BINS],
             current: 0,
+            older: Sums::default(),
         }
+    }
+
+    /// Takes the sums over the older bins again (after the newest bin moved on, or after
+    /// decoding).
+    pub fn rebuild(&mut self) {
+        let mut s = Sums::default();
+        for k in (1..TRUTH_BINS as i64).rev() {
+            s = s.add(&self.bins[self.ring(self.current - k)]);
+        }
+        self.older = s;
+    }
+
+    /// The ring position of bin index `i`.
+    #[inline]
+    fn ring(&self, i: i64) -> usize {
+        i.rem_euclid(TRUTH_BINS as i64) as usize
     }
 
     /// Adds one accepted step: midpoint time, duration, time in contact and the unwrapped
@@ -132,12 +218,13 @@ impl TruthWindow {
         if idx > self.current {
             let gap = (idx - self.current).min(TRUTH_BINS as i64);
             for k in 0..gap {
-                let j = (idx - k).rem_euclid(TRUTH_BINS as i64) as usize;
+                let j = self.ring(idx - k);
                 self.bins[j] = Bin::default();
             }
             self.current = idx;
+            self.rebuild();
         }
-        let j = self.current.rem_euclid(TRUTH_BINS as i64) as usize;
+        let j = self.ring(self.current);
         let b = &mut self.bins[j];
         b.time += dt;
         b.contact_time += contact_dt;
@@ -184,33 +271,38 @@ impl TruthWindow {
         Ok(())
     }
 
+    /// The statistics of the window: the older bins' sums and the newest bin.
+    #[inline]
     pub fn stats(&self) -> WindowStats {
-        let mut s = WindowStats::default();
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        let mut first: Option<f64> = None;
-        let mut last = 0.0;
-        // Walk oldest → newest.
-        for k in (0..TRUTH_BINS as i64).rev() {
-            let j = (self.current - k).rem_euclid(TRUTH_BINS as i64) as usize;
-            let b = &self.bins[j];
-            s.time += b.time;
-            s.contact_time += b.contact_time;
-            if b.has_angle {
-                lo = lo.min(b.angle_min);
-                hi = hi.max(b.angle_max);
-                if first.is_none() {
-                    first = Some(b.first_angle);
-                }
-                last = b.last_angle;
-            }
-        }
+        self.older.add(&self.bins[self.ring(self.current)]).into()
+    }
+
+    /// The statistics walked over every bin from the oldest (what [`TruthWindow::stats`]
+    /// must equal).
+    #[cfg(test)]
+    fn walked_stats(&self) -> WindowStats {
+        (0..TRUTH_BINS as i64)
+            .rev()
+            .fold(Sums::default(), |s, k| {
+                s.add(&self.bins[self.ring(self.current - k)])
+            })
+            .into()
+    }
+}
+
+impl From<Sums> for WindowStats {
+    fn from(all: Sums) -> WindowStats {
+        let mut s = WindowStats {
+            time: all.time,
+            contact_time: all.contact_time,
+            ..WindowStats::default()
+        };
         if s.time > 0.0 {
             s.duty = (s.contact_time / s.time).clamp(0.0, 1.0);
         }
-        if let Some(f) = first {
-            s.angle_span = hi - lo;
-            s.angle_travel = last - f;
+        if let Some(f) = all.first {
+            s.angle_span = all.hi - all.lo;
+            s.angle_travel = all.last - f;
         }
         s
     }
@@ -242,6 +334,7 @@ mod tests {
             let contact_dt = if c { dt } else { 0.0 };
             w.window
                 .record(&w.rule, t + 0.5 * dt, dt, contact_dt, c.then_some(a));
+            assert_eq!(w.window.stats(), w.window.walked_stats(), "t = {t}");
             t += dt;
         }
     }
@@ -275,6 +368,19 @@ mod tests {
         // A long gap clears the window.
         feed(&mut w, 5.0, 5.2, 1e-4, |_| (false, 0.0));
         assert_eq!(w.classify(), OrbitClass::NoTouchdown);
+    }
+
+    #[test]
+    fn a_decoded_window_has_the_statistics_of_its_bins() {
+        let mut w = Truth {
+            rule: TruthRule::new(0.1, 0.9, 1.0),
+            window: TruthWindow::new(),
+        };
+        feed(&mut w, 0.0, 0.25, 1e-4, |t| ((t * 100.0).fract() < 0.7, 40.0 * t));
+        let decoded: TruthWindow =
+            serde_json::from_value(serde_json::to_value(&w.window).unwrap()).unwrap();
+        assert_eq!(decoded, w.window);
+        assert!(w.stats().angle_span > 0.0 && w.stats().duty > 0.5);
     }
 
     #[test]

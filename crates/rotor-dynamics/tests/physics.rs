@@ -259,3 +259,52 @@ fn constant_speed_drive_holds_the_spin_and_growth_switch_works() {
     );
     assert_eq!(o.effective_clearance, c);
 }
+
+#[test]
+fn an_input_change_at_a_communication_point_acts_exactly_from_that_point() {
+    // Free fall from the centre without unbalance, then an AMB force lifting at 2 g from
+    // t_k = 4.05 ms (inside an integrator step when the dense output reads the points): the
+    // rotor centre follows the two parabolas joined at t_k to rounding. A force that acted
+    // from the start of the step covering t_k, or only from the next step, would be 1e-9 m off
+    // or more.
+    let params = PlantParams {
+        unbalance: 0.0,
+        ..Default::default()
+    };
+    let (g, m) = (params.gravity, params.rotor_mass);
+    let t_k = 4.05e-3;
+    let lift = 3.0 * m * g;
+    let exact = |t: f64| {
+        if t <= t_k {
+            -0.5 * g * t * t
+        } else {
+            let (y_k, v_k, s) = (-0.5 * g * t_k * t_k, -g * t_k, t - t_k);
+            y_k + v_k * s + 0.5 * (lift / m - g) * s * s
+        }
+    };
+    for dense_output in [true, false] {
+        let mut p = Plant::new(PlantParams {
+            dense_output,
+            ..params.clone()
+        })
+        .unwrap();
+        let mut went_past = false;
+        for k in 1..=120 {
+            let t = k as f64 * 1e-4 - 5e-5;
+            if (p.time() - t_k).abs() < 1e-12 {
+                went_past |= p.integration_time() > p.time();
+                p.set_amb_force(0.0, lift);
+            }
+            p.advance_to(t).unwrap();
+            let o = p.outputs();
+            assert!(!o.in_contact);
+            assert!(
+                (o.y_true - exact(t)).abs() < 1e-13,
+                "dense_output {dense_output}, t {t}: y {} expected {}",
+                o.y_true,
+                exact(t)
+            );
+        }
+        assert_eq!(went_past, dense_output, "a step was pending at t_k");
+    }
+}

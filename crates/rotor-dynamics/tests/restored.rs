@@ -38,11 +38,71 @@ fn the_saved_state_is_the_parameters_and_what_evolves() {
     assert_eq!(
         keys(state),
         [
-            "angle", "disc", "noise_x", "noise_y", "rng", "stepper", "truth"
+            "angle", "disc", "inputs", "noise_x", "noise_y", "pending", "rng", "stepper",
+            "truth"
         ]
     );
     assert_eq!(keys(&state["stepper"]), ["err_old", "h", "stats", "t", "y"]);
     assert_eq!(keys(&state["truth"]), ["bins", "current"]);
+    // The first call ends a step on its time (the inputs changed); the next reads its time
+    // from a step that goes past it, and that step is saved with the control at its start.
+    assert_eq!(state["pending"], Value::Null);
+    let mut plant = running(0.01);
+    plant.advance_to(0.0101).unwrap();
+    assert!(plant.integration_time() > plant.time());
+    let saved = serde_json::to_value(&plant).unwrap();
+    let pending = &saved["state"]["pending"];
+    assert_eq!(keys(pending), ["control", "step", "t", "y"]);
+    assert_eq!(keys(&pending["step"]), ["h", "r", "t0"]);
+    assert_eq!(keys(&pending["control"]), ["err_old", "h"]);
+}
+
+/// Steps `plant` by 0.1 ms to `t_end`, changing the AMB force at the times in `changes`; gives
+/// the plant after each step.
+fn steps(plant: &mut Plant, t_end: f64, changes: &[(f64, [f64; 2])]) -> Vec<Plant> {
+    let mut seen = Vec::new();
+    let mut k = (plant.time() / 1e-4).round() as u32;
+    while plant.time() < t_end {
+        k += 1;
+        let t = k as f64 * 1e-4;
+        for (at, [fx, fy]) in changes {
+            if (plant.time() - at).abs() < 1e-9 {
+                plant.set_amb_force(*fx, *fy);
+            }
+        }
+        plant.advance_to(t).unwrap();
+        seen.push(plant.clone());
+    }
+    seen
+}
+
+#[test]
+fn a_restored_plant_with_a_step_pending_continues_bit_for_bit() {
+    // At 0.1 ms communication steps, saved at every point: with a step pending or not, the
+    // restored plant continues as the original, also when the inputs change just after.
+    let changes = [(0.0153, [40.0, 0.0]), (0.0207, [0.0, 0.0])];
+    let mut plant = running(0.0);
+    let mut pending = 0;
+    for saved in steps(&mut plant, 0.03, &[]) {
+        pending += u32::from(saved.integration_time() > saved.time());
+        let mut original = saved.clone();
+        let mut restored: Plant =
+            serde_json::from_value(serde_json::to_value(&saved).unwrap()).unwrap();
+        restored.check_restored().unwrap();
+        assert_eq!(restored.outputs(), original.outputs());
+        let t_end = saved.time() + 2e-3;
+        let a = steps(&mut original, t_end, &changes);
+        let b = steps(&mut restored, t_end, &changes);
+        // The outputs and the saved state at every point (the stages a restored plant has not
+        // evaluated again yet are not part of either).
+        let seen = |p: &[Plant]| -> Vec<_> {
+            p.iter()
+                .map(|p| (format!("{:?}", p.outputs()), serde_json::to_string(p).unwrap()))
+                .collect()
+        };
+        assert!(seen(&a) == seen(&b), "restored at {} s", saved.time());
+    }
+    assert!(pending > 200, "steps pending at {pending} of 300 points");
 }
 
 #[test]
@@ -72,7 +132,7 @@ fn another_snapshot_format_is_refused() {
     let e = serde_json::from_value::<Plant>(saved).unwrap_err();
     assert!(
         e.to_string()
-            .contains("plant snapshot format 1 is not supported, expected 2"),
+            .contains("plant snapshot format 1 is not supported, expected 3"),
         "{e}"
     );
 }
@@ -128,4 +188,31 @@ fn an_altered_state_is_refused_with_what_does_not_fit() {
     // time.
     let (name, _) = refused_state(|s| s["params"]["truth_window"] = json!(1.0));
     assert_eq!(name, "truth window bin");
+}
+
+#[test]
+fn an_altered_pending_step_is_refused() {
+    let mut plant = running(0.01);
+    plant.advance_to(0.0101).unwrap();
+    let check = |alter: &dyn Fn(&mut Value)| {
+        let mut saved = serde_json::to_value(&plant).unwrap();
+        alter(&mut saved);
+        let restored: Plant = serde_json::from_value(saved).expect("decodes");
+        match restored.check_restored() {
+            Err(e @ RestoreError::State { name, .. }) => (name, e.to_string()),
+            other => panic!("expected a refused state, got {other:?}"),
+        }
+    };
+    let front = plant.integration_time();
+    let (name, message) = check(&|s| s["state"]["pending"]["t"] = json!(front));
+    assert_eq!(name, "t");
+    assert!(message.contains("in the pending step"), "{message}");
+    let (name, _) = check(&|s| s["state"]["pending"]["step"]["h"] = json!(-1e-4));
+    assert_eq!(name, "pending step length");
+    let (name, _) = check(&|s| s["state"]["pending"]["step"]["h"] = json!(1.0));
+    assert_eq!(name, "pending step length");
+    let (name, _) = check(&|s| s["state"]["pending"]["control"]["h"] = json!(0.0));
+    assert_eq!(name, "proposed step");
+    let (name, _) = check(&|s| s["state"]["pending"]["step"]["t0"] = json!(0.0102));
+    assert_eq!(name, "t");
 }

@@ -286,3 +286,74 @@ fn parallel_instances_match_serial_ones() {
     let parallel: Vec<_> = handles.into_iter().map(|h| h.join().unwrap()).collect();
     assert_eq!(serial, parallel);
 }
+
+/// Steps from `from` to `to` at H, lifting with `lift` N from step `from + 3` to `from + 40`,
+/// and gives the bits of the outputs after every step.
+fn trace_with_a_lift(f: &Fmu, from: usize, to: usize, lift: f64) -> Vec<u64> {
+    let outs = [
+        vr::X,
+        vr::Y,
+        vr::VX,
+        vr::INNER_RACE_SPEED,
+        vr::CONTACT_FORCE,
+        vr::CONTACT_DUTY,
+    ];
+    let mut v = Vec::new();
+    for k in from..to {
+        if k == from + 3 {
+            assert_eq!(f.set_real(&[vr::AMB_FORCE_Y], &[lift]), OK);
+        }
+        if k == from + 40 {
+            assert_eq!(f.set_real(&[vr::AMB_FORCE_Y], &[0.0]), OK);
+        }
+        assert_eq!(f.do_step(k as f64 * H, H), OK);
+        v.extend(f.get_real(&outs).unwrap().iter().map(|x| x.to_bits()));
+        v.extend(
+            f.get_integer(&[vr::ORBIT_TRUTH])
+                .unwrap()
+                .iter()
+                .map(|&c| c as u64),
+        );
+    }
+    v
+}
+
+#[test]
+fn states_with_a_step_pending_continue_bit_identically_through_input_changes() {
+    // At 0.1 ms communication steps in free fall (2-3 ms after the drop) the integrator's own
+    // step is longer: the saved states hold a pending step. From each, the run goes on through
+    // the first impacts with the AMB force changing twice (taking the pending step back); the
+    // state set again, and deserialized in another instance, gives the same bits, and so does
+    // a reset instance from the start.
+    let f = instance();
+    assert_eq!(f.initialize(0.0, None, &[(vr::SENSOR_NOISE_STD, 1e-6)]), OK);
+    let from_start = trace_with_a_lift(&f, 0, 200, 150.0);
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.initialize(0.0, None, &[(vr::SENSOR_NOISE_STD, 1e-6)]), OK);
+    assert_eq!(
+        trace_with_a_lift(&f, 0, 200, 150.0),
+        from_start,
+        "after fmi2Reset"
+    );
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.initialize(0.0, None, &[(vr::SENSOR_NOISE_STD, 1e-6)]), OK);
+    run(&f, 0, 20);
+    let g = instance();
+    for save in 20..32 {
+        run(&f, save, save + 1);
+        let s = f.get_fmu_state(None).unwrap();
+        let bytes = f.serialize_fmu_state(s).unwrap();
+        let first = trace_with_a_lift(&f, save + 1, save + 120, 250.0);
+        assert_eq!(f.set_fmu_state(s), OK);
+        assert_eq!(trace_with_a_lift(&f, save + 1, save + 120, 250.0), first);
+        let d = g.deserialize_fmu_state(&bytes).unwrap();
+        assert_eq!(g.set_fmu_state(d), OK);
+        assert_eq!(
+            trace_with_a_lift(&g, save + 1, save + 120, 250.0),
+            first,
+            "deserialized at step {save}"
+        );
+        assert_eq!(f.set_fmu_state(s), OK);
+        assert_eq!(f.free_fmu_state(s), OK);
+    }
+}

@@ -13,7 +13,8 @@ const BIN: &str = env!("CARGO_BIN_EXE_touchdown-cosim");
 /// The start values of a reference scenario, with sensor noise and installation
 /// imperfections on top (values with 17 significant digits, as a study writes them).
 fn imperfect(scenario: &str) -> Value {
-    let text = std::fs::read_to_string(fixtures::repo().join(format!("scenarios/{scenario}.json"))).unwrap();
+    let text = std::fs::read_to_string(fixtures::repo().join(format!("scenarios/{scenario}.json")))
+        .unwrap();
     let mut v: Value = serde_json::from_str(&text).unwrap();
     let extra = json!({
         "sensor_noise_std": 1.4142135623730951e-05,

@@ -805,7 +805,11 @@ impl Plant {
                     .normal_velocity
                     .max(self.settings.params.min_impact_velocity);
             }
-            let horizon = if run == Run::Past { f64::INFINITY } else { t_end };
+            let horizon = if run == Run::Past {
+                f64::INFINITY
+            } else {
+                t_end
+            };
             let (t_stop, h_max) = (self.stop_time(horizon), self.step_cap(&start));
             let settings = &self.settings;
             let step = self

@@ -376,7 +376,9 @@ mod tests {
             rule: TruthRule::new(0.1, 0.9, 1.0),
             window: TruthWindow::new(),
         };
-        feed(&mut w, 0.0, 0.25, 1e-4, |t| ((t * 100.0).fract() < 0.7, 40.0 * t));
+        feed(&mut w, 0.0, 0.25, 1e-4, |t| {
+            ((t * 100.0).fract() < 0.7, 40.0 * t)
+        });
         let decoded: TruthWindow =
             serde_json::from_value(serde_json::to_value(&w.window).unwrap()).unwrap();
         assert_eq!(decoded, w.window);

@@ -38,8 +38,7 @@ fn the_saved_state_is_the_parameters_and_what_evolves() {
     assert_eq!(
         keys(state),
         [
-            "angle", "disc", "inputs", "noise_x", "noise_y", "pending", "rng", "stepper",
-            "truth"
+            "angle", "disc", "inputs", "noise_x", "noise_y", "pending", "rng", "stepper", "truth"
         ]
     );
     assert_eq!(keys(&state["stepper"]), ["err_old", "h", "stats", "t", "y"]);
@@ -97,7 +96,12 @@ fn a_restored_plant_with_a_step_pending_continues_bit_for_bit() {
         // evaluated again yet are not part of either).
         let seen = |p: &[Plant]| -> Vec<_> {
             p.iter()
-                .map(|p| (format!("{:?}", p.outputs()), serde_json::to_string(p).unwrap()))
+                .map(|p| {
+                    (
+                        format!("{:?}", p.outputs()),
+                        serde_json::to_string(p).unwrap(),
+                    )
+                })
                 .collect()
         };
         assert!(seen(&a) == seen(&b), "restored at {} s", saved.time());

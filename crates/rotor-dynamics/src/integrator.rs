@@ -603,6 +603,63 @@ mod tests {
         );
     }
 
+    #[test]
+    fn the_continuous_extension_meets_the_step_ends_and_is_fourth_order_inside() {
+        // Free flight with unbalance, one step of h from the same state: the extension starts
+        // on the start state, ends on the new state to rounding, and its error at mid-step
+        // against a fine reference falls at least 20 times when h is halved (a local error of
+        // h^5 or better; 62 times is measured, the mid-step being a point of higher order).
+        let p = PlantParams {
+            unbalance: 2e-5,
+            ..Default::default()
+        };
+        let m = Model::new(&p);
+        let d = Discrete {
+            amb_fx: 0.0,
+            amb_fy: 0.0,
+            impact_velocity: 0.1,
+            race_locked: false,
+        };
+        let tol = Tolerances::new(&m, 1.0, 1.0, 1e-12);
+        let mut y = State::zeros();
+        y[IW] = p.initial_speed;
+        y[ITI] = 293.15;
+        y[ITR] = 293.15;
+        let fine = |t: f64| {
+            let n = 4000;
+            let mut s = Stepper::new(y, t / n as f64);
+            s.k[0] = m.rhs(&y, &d).unwrap();
+            for _ in 0..n {
+                s.stages(&m, &d, t / n as f64).unwrap();
+                s.y = s.y_trial;
+                s.k[0] = s.k[STAGES - 1];
+            }
+            s.y
+        };
+        let mid_error = |h: f64| {
+            let mut s = Stepper::new(y, h);
+            let Ok(Step::Accepted(a)) = s.step(&m, &d, &tol, 1.0, h, |_, _| None) else {
+                panic!("accepted");
+            };
+            let dense = s.dense(&a);
+            assert_eq!(dense.at(0.0), y);
+            let end = dense.at(h);
+            for i in 0..N {
+                assert!(
+                    (end[i] - s.y[i]).abs() <= 1e-12 * s.y[i].abs().max(1e-12),
+                    "{i}"
+                );
+            }
+            (dense.at(0.5 * h)[IX] - fine(0.5 * h)[IX]).abs()
+        };
+        let (e1, e2) = (mid_error(4e-4), mid_error(2e-4));
+        let ratio = e1 / e2;
+        assert!(
+            ratio > 20.0 && ratio < 100.0,
+            "ratio {ratio}, e1 {e1}, e2 {e2}"
+        );
+    }
+
     /// The reference machine dropped from the centre, its model, inputs and tolerances.
     fn drop() -> (Model, Discrete, Tolerances, State) {
         let p = PlantParams::default();

@@ -3,7 +3,8 @@
     touchdown-bench plant RUST_BENCH_BINARY OUT.json [--quick]
 
 Runs the Rust `reference_compare` bench binary of crate rotor-dynamics (comparison run,
-real-time factor per scenario, stiffness and simulated-time sweeps), then
+real-time factor per scenario, the dense output against stepping to every point per scenario,
+the cost of reading the outputs, stiffness and simulated-time sweeps), then
 touchdown.reference.rotor_scipy on the same scenario, time span, output grid and tolerances with
 RK45 and LSODA (and, in the full mode, DOP853 and BDF), and the agreement of the
 trajectories over the first impacts.
@@ -79,7 +80,8 @@ def run(rust_bin: str, out_path: Path, quick: bool) -> int:
                 t_eval, traj, r["y"], params["clearance"], traj[:, 7])["time_d_exceeds_1pct_s"]
     best = min(scipy_res, key=lambda k: scipy_res[k]["wall_s"])
     out = {"scenario": SCENARIO, "stop_time": t_cmp, "dt_out": DT_OUT, "rust": cmp_, "scipy": scipy_res,
-           "scipy_best": best, "agreement": agree, "rtf": rust["rtf"], "stiffness": rust["stiffness"],
+           "scipy_best": best, "agreement": agree, "rtf": rust["rtf"], "stepping": rust["stepping"],
+           "outputs_cost": rust["outputs_cost"], "stiffness": rust["stiffness"],
            "sim_time": rust["sim_time"], "rtol": params["rel_tol"], "abs_tol": params["abs_tol"],
            "scipy_version": __import__("scipy").__version__}
     # SciPy against stiffness (the best method, a short span).

@@ -1,6 +1,6 @@
 """Writes docs/benchmarks.md and its plots from the results of scripts/bench (the JSON files
-of touchdown.bench.identifier, .plant and .cosim, criterion's estimates, the load and the run
-time), one function per section of the page.
+of touchdown.bench.identifier, .plant, .cosim and .study, criterion's estimates, the load and
+the run time), one function per section of the page.
 
     touchdown-bench report RESULTS_DIR DOCS_DIR [--quick]
 """
@@ -14,12 +14,17 @@ import re
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from ..plots import bench as plots
+from ..scenarios import load_scenario
 
-TARGETS = {"id_vec": 10.0, "id_stream": 30.0, "plant_rk45": 100.0, "plant_best": 20.0, "cosim": 20.0}
+TARGETS = {"id_vec": 10.0, "id_stream": 30.0, "plant_rk45": 100.0, "plant_best": 20.0, "cosim": 20.0,
+           "dense": 2.0, "dense_rub": 1.0, "outputs_pct": 20.0, "study_ratio": 6.0, "study_rate": 30.0}
+# The communication step of the stepping targets [s].
+STEPPING_STEP = 1e-4
 
 
 def machine() -> dict:
@@ -57,12 +62,63 @@ def fmt_ns(v: float) -> str:
     return f"{v:.1f} ns"
 
 
-def met(ratio: float, target: float) -> str:
-    return f"**met** (≥ {target:g}×)" if ratio >= target else f"**missed** (target ≥ {target:g}×)"
+class Row(NamedTuple):
+    """A comparison of the summary: its figures, the ratio and the target. `kind` says what the
+    ratio is: "×" a speed-up (target a floor), "%" a share (target a ceiling), "/s" a rate of
+    points per second (target a floor); `label` names it in ratios.png (speed-ups only)."""
+
+    name: str
+    rust: str
+    reference: str
+    ratio: float
+    target: float
+    kind: str = "×"
+    label: str = ""
+
+    @property
+    def met(self) -> bool:
+        return self.ratio <= self.target if self.kind == "%" else self.ratio >= self.target
 
 
-def summary_rows(ident: dict, plant: dict, co: dict) -> list:
-    """(comparison, Rust figure, reference figure, ratio, target) for the summary table."""
+def fmt_ratio(value: float, kind: str = "×") -> str:
+    """A ratio as the summary writes it: speed-ups below 10 with two decimals."""
+    if kind == "%":
+        return f"{value:.1f} %"
+    if kind == "/s":
+        return f"{value:.0f} points/s"
+    return f"{value:.0f}×" if value >= 10 else f"{value:.2f}×"
+
+
+def fmt_bound(target: float, kind: str = "×") -> str:
+    """A target as the page writes it: ≥ 2×, ≤ 20 %, ≥ 30 points/s."""
+    unit = {"×": "×", "%": " %", "/s": " points/s"}[kind]
+    return f"{'≤' if kind == '%' else '≥'} {target:g}{unit}"
+
+
+def met(row: Row) -> str:
+    """The summary's target column."""
+    bound = fmt_bound(row.target, row.kind)
+    return f"**met** ({bound})" if row.met else f"**missed** (target {bound})"
+
+
+def is_full_rub(scenario: str) -> bool:
+    """Whether a reference scenario's expected responses include full rub (its stepping target
+    is then "no slower", not 2×)."""
+    return any(e["response"] == "full_rub" for e in load_scenario(scenario)[1]["expected"])
+
+
+def stepping_rows(plant: dict, step: float = STEPPING_STEP) -> list[dict]:
+    """The plant's stepping rows at communication step `step`, each with its target."""
+    rows = [dict(s) for s in plant.get("stepping", []) if abs(s["step_s"] - step) < 1e-12]
+    for s in rows:
+        s["full_rub"] = is_full_rub(s["scenario"])
+        s["target"] = TARGETS["dense_rub"] if s["full_rub"] else TARGETS["dense"]
+    return rows
+
+
+def summary_rows(ident: dict, plant: dict, co: dict, study: dict | None) -> list[Row]:
+    """The comparisons of the summary table. The plant's stepping rows and the study's need
+    results that an older run's JSON may lack: without them those rows are left out."""
     r_ns = ident["rust"]["per_sample_ns"]
     v_ns = ident["numpy"]["vectorised_per_sample_ns"]
     s_ns = ident["numpy"]["streaming_per_sample_ns"]
@@ -71,16 +127,43 @@ def summary_rows(ident: dict, plant: dict, co: dict) -> list:
     best = plant["scipy_best"]
     bs = plant["scipy"][best]
     rows = [
-        ("Identifier per sample vs NumPy vectorised", fmt_ns(r_ns), fmt_ns(v_ns), v_ns / r_ns, TARGETS["id_vec"]),
-        ("Identifier per sample vs NumPy streaming", fmt_ns(r_ns), fmt_ns(s_ns), s_ns / r_ns, TARGETS["id_stream"]),
-        (f"Plant vs SciPy RK45 ({plant['scenario']}, {plant['stop_time']:g} s)", f"{pr['wall_s'] * 1e3:.2f} ms",
-         f"{rk['wall_s'] * 1e3:.0f} ms", rk["ratio"], TARGETS["plant_rk45"]),
-        (f"Plant vs SciPy's best method ({best})", f"{pr['wall_s'] * 1e3:.2f} ms", f"{bs['wall_s'] * 1e3:.0f} ms",
-         bs["ratio"], TARGETS["plant_best"]),
+        Row("Identifier per sample vs NumPy vectorised", fmt_ns(r_ns), fmt_ns(v_ns), v_ns / r_ns, TARGETS["id_vec"],
+            label="id vs NumPy\nvectorised"),
+        Row("Identifier per sample vs NumPy streaming", fmt_ns(r_ns), fmt_ns(s_ns), s_ns / r_ns, TARGETS["id_stream"],
+            label="id vs NumPy\nstreaming"),
+        Row(f"Plant vs SciPy RK45 ({plant['scenario']}, {plant['stop_time']:g} s)", f"{pr['wall_s'] * 1e3:.2f} ms",
+            f"{rk['wall_s'] * 1e3:.0f} ms", rk["ratio"], TARGETS["plant_rk45"], label="plant vs\nRK45"),
+        Row(f"Plant vs SciPy's best method ({best})", f"{pr['wall_s'] * 1e3:.2f} ms", f"{bs['wall_s'] * 1e3:.0f} ms",
+            bs["ratio"], TARGETS["plant_best"], label=f"plant vs\n{best} (best)"),
     ]
+    steps = stepping_rows(plant)
+    for rub, what, label in [(False, "pendulum and bouncing scenarios", "dense vs\nstepping"),
+                             (True, "full rub scenarios", "dense vs\nstepping,\nfull rub")]:
+        group = [s for s in steps if s["full_rub"] == rub]
+        if group:
+            worst = min(group, key=lambda s: s["ratio"])
+            rows.append(Row(f"Plant, dense output vs stepping to every point, {STEPPING_STEP * 1e3:g} ms steps, "
+                            f"{what} (the slowest)", f"{worst['scenario']}: {worst['wall_dense_s'] * 1e3:.2f} ms",
+                            f"{worst['wall_stepping_s'] * 1e3:.2f} ms", worst["ratio"], worst["target"],
+                            label=label))
+    oc = plant.get("outputs_cost")
+    if oc:
+        worst = max(oc, key=lambda o: o["percent"])
+        rows.append(Row(f"Plant, one `outputs()` call against the integration per {STEPPING_STEP * 1e3:g} ms "
+                        "communication step (the larger share)", f"{worst['scenario']}: {fmt_ns(worst['outputs_ns'])}",
+                        fmt_ns(worst["integration_per_point_ns"]), worst["percent"], TARGETS["outputs_pct"], "%"))
     for r in co["rates"]:
-        rows.append((f"Rust master vs fmpy master, {r['rate_hz'] / 1e3:g} kHz", f"{r['rust_us_per_step']:.2f} µs/step",
-                     f"{r['fmpy_us_per_step']:.1f} µs/step", r["ratio_fmpy_over_rust"], TARGETS["cosim"]))
+        rows.append(Row(f"Rust master vs fmpy master, {r['rate_hz'] / 1e3:g} kHz", f"{r['rust_us_per_step']:.2f} µs/step",
+                        f"{r['fmpy_us_per_step']:.1f} µs/step", r["ratio_fmpy_over_rust"], TARGETS["cosim"],
+                        label=f"master\n{r['rate_hz'] / 1e3:g} kHz"))
+    if study:
+        n, f = study["native"], study["fmpy"]
+        rows.append(Row("Study points per CPU second, Rust master vs fmpy (friction_unbalance)",
+                        f"{n['points_per_cpu_s']:.1f} points/s", f"{f['points_per_cpu_s']:.1f} points/s",
+                        study["ratio"]["per_cpu_s"], TARGETS["study_ratio"], label="study\nper core"))
+        rows.append(Row("Study points per CPU second with the Rust master (what a free core gives)",
+                        f"{n['points_per_cpu_s']:.1f} points/s", "–", n["points_per_cpu_s"], TARGETS["study_rate"],
+                        "/s"))
     return rows
 
 
@@ -95,6 +178,7 @@ class Run:
     ident: dict
     plant: dict
     co: dict
+    study: dict | None
     machine: dict
     load0: list
     load1: list
@@ -108,7 +192,7 @@ class Run:
 
     @property
     def rows(self) -> list:
-        return summary_rows(self.ident, self.plant, self.co)
+        return summary_rows(self.ident, self.plant, self.co, self.study)
 
     def plant_alone(self, rate: float) -> float | None:
         """µs of plant integration per communication step at `rate`, from the RTF table."""
@@ -137,6 +221,7 @@ def load(res: Path, docs: Path, quick: bool) -> Run:
     ident = json.loads((res / "identifier.json").read_text())
     plant = json.loads((res / "plant.json").read_text())
     co = json.loads((res / "cosim.json").read_text())
+    study = json.loads((res / "study.json").read_text()) if (res / "study.json").exists() else None
     load0 = (res / "load_start.txt").read_text().split()[:3]
     load1 = (res / "load_end.txt").read_text().split()[:3]
     runtime = int((res / "runtime_s.txt").read_text())
@@ -151,11 +236,11 @@ def load(res: Path, docs: Path, quick: bool) -> Run:
             old = json.loads(prev_file.read_text())
             if old.get("date") == today:  # the same measurements, reported again
                 raise ValueError
-            prev = {"date": old["date"], "quick": old.get("quick"),
-                    "rows": summary_rows(old["identifier"], old["plant"], old["cosim"])}
+            rows = summary_rows(old["identifier"], old["plant"], old["cosim"], old.get("study"))
+            prev = {"date": old["date"], "quick": old.get("quick"), "ratios": {x.name: x.ratio for x in rows}}
         except (KeyError, ValueError, TypeError, StopIteration):
             prev = None
-    return Run(res, quick, ident, plant, co, machine(), load0, load1, runtime, today, prev)
+    return Run(res, quick, ident, plant, co, study, machine(), load0, load1, runtime, today, prev)
 
 
 def header_and_summary(r: Run, w):
@@ -191,17 +276,18 @@ def header_and_summary(r: Run, w):
         w(f"| comparison | Rust | reference | ratio | target | previous run ({prev['date']}"
           f"{', quick' if prev['quick'] else ''}) |")
         w("| --- | --- | --- | --- | --- | --- |")
-        for i, (name, a, b, ratio, target) in enumerate(rows):
-            pv = f"{prev['rows'][i][3]:.0f}×" if i < len(prev["rows"]) else ""
-            w(f"| {name} | {a} | {b} | {ratio:.0f}× | {met(ratio, target)} | {pv} |")
+        for x in rows:
+            pv = fmt_ratio(prev["ratios"][x.name], x.kind) if x.name in prev["ratios"] else "–"
+            w(f"| {x.name} | {x.rust} | {x.reference} | {fmt_ratio(x.ratio, x.kind)} | {met(x)} | {pv} |")
         w("")
         w("The last column is the same figure from the previous run of `scripts/bench` on this machine: the "
-          "spread between runs shows how much the shared machine's load moves a ratio.")
+          "spread between runs shows how much the shared machine's load moves a ratio (– where that run did "
+          "not measure it).")
     else:
         w("| comparison | Rust | reference | ratio | target |")
         w("| --- | --- | --- | --- | --- |")
-        for name, a, b, ratio, target in rows:
-            w(f"| {name} | {a} | {b} | {ratio:.0f}× | {met(ratio, target)} |")
+        for x in rows:
+            w(f"| {x.name} | {x.rust} | {x.reference} | {fmt_ratio(x.ratio, x.kind)} | {met(x)} |")
     w("")
     w("![speed-ups against their targets](benchmarks/ratios.png)")
     w("")
@@ -335,9 +421,11 @@ def plant_section(r: Run, w):
         w(f"| SciPy `solve_ivp` {meth} | {r['wall_s'] * 1e3:.0f} ms | {r['nfev']} | {r['ratio']:.0f}× "
           f"({r['ratio_vs_rust_1ms_output']:.0f}× against the 1 ms Rust run) |")
     w("")
-    w(f"SciPy's fastest method here is **{best}**. The Rust plant has no dense output: it steps exactly to each "
-      f"communication point, so at a {plant['dt_out'] * 1e3:g} ms grid it takes {pr['steps'] / max(pr['steps_1ms'], 1):.1f}× the "
-      "steps it takes at 1 ms, while `solve_ivp` interpolates its `t_eval` grid. Per right-hand-side "
+    w(f"SciPy's fastest method here is **{best}**. With its dense output (the default) the Rust plant, like "
+      "`solve_ivp` with its `t_eval` grid, takes its own steps across the communication points and reads the "
+      f"points inside a step from the continuous extension: at a {plant['dt_out'] * 1e3:g} ms grid it takes "
+      f"{pr['steps'] / max(pr['steps_1ms'], 1):.2f}× the steps it takes at 1 ms (section *Plant stepping* "
+      "compares it with stepping to every point). Per right-hand-side "
       f"evaluation the Rust code is about "
       f"{(rk['wall_s'] / rk['nfev']) / (pr['wall_1ms_s'] / max(pr['steps_1ms'] * 6, 1)):.0f}× faster than the "
       "Python one (SciPy's per-step bookkeeping included).")
@@ -346,8 +434,8 @@ def plant_section(r: Run, w):
         npts = round(plant["stop_time"] / plant["dt_out"])
         w("")
         w(f"The ratios compare integration with integration (the SciPy port evaluates no outputs). Reading the "
-          f"outputs costs {fmt_ns(pr['outputs_ns'])} per `Plant::outputs()` call (the contact evaluation and the "
-          f"orbit-truth statistics, which walk the 100 truth bins twice: `classify()` and `stats()`), "
+          f"outputs costs {fmt_ns(pr['outputs_ns'])} per `Plant::outputs()` call (a read of what the last step "
+          "left: the state, the contact and the truth window's statistics), "
           f"{pr['outputs_ns'] * npts / 1e6:.1f} ms over the {npts} points here, against {pr['wall_s'] * 1e3:.1f} ms of "
           "integration.")
     w("")
@@ -376,7 +464,8 @@ def plant_section(r: Run, w):
     w("")
     w("![trajectory agreement](benchmarks/plant_agreement.png)")
     w("")
-    w("Real-time factor (simulated time / wall time) of the Rust plant per reference scenario:")
+    w("Real-time factor (simulated time / wall time) of the Rust plant per reference scenario (with the dense "
+      "output, reading the outputs at every point):")
     w("")
     w("| scenario | simulated | RTF at 1 ms steps | integrator steps | RTF at 0.1 ms steps | steps |")
     w("| --- | --- | --- | --- | --- | --- |")
@@ -407,6 +496,62 @@ def plant_section(r: Run, w):
     w("")
     w("![plant cost against stiffness and simulated time](benchmarks/plant_scaling.png)")
     w("")
+
+
+def plant_stepping_section(r: Run, w):
+    """The plant's dense output against stepping to every communication point, and the cost of
+    reading its outputs."""
+    plant = r.plant
+    if not plant.get("stepping"):
+        return
+    w("## Plant stepping")
+    w("")
+    w("Every reference scenario over its stop time, `advance_to` every communication point and "
+      "`Plant::outputs()` read at each (as the FMU does), once with the dense output (`dense_output = true`, "
+      "the default: the integration keeps its own step across the points and serves a point inside a step "
+      "from the Dormand–Prince continuous extension) and once stepping to every point (`dense_output = false`, "
+      "every point ends a step). Best wall time of the runs, the dense and the stepping runs alternating in "
+      "the same process (`crates/rotor-dynamics/benches/reference_compare.rs`, section `stepping`). Ratio = "
+      f"stepping wall / dense wall. Targets at {STEPPING_STEP * 1e3:g} ms: ≥ {TARGETS['dense']:g}× on the pendulum "
+      f"and bouncing scenarios, ≥ {TARGETS['dense_rub']:g}× (no slower) on those whose expected responses include "
+      "full rub (`scenarios/index.json`: `full_rub_seized_race` and `pendulum_to_full_rub_seizure`).")
+    w("")
+    w("| scenario | step | RTF dense | RTF stepping to every point | ratio | target | steps/s dense | "
+      "steps/s stepping |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    targets = {q["scenario"]: q for q in stepping_rows(plant)}
+    for q in plant["stepping"]:
+        t = targets.get(q["scenario"]) if abs(q["step_s"] - STEPPING_STEP) < 1e-12 else None
+        tg = "–"
+        if t:
+            tg = (f"**met** ({fmt_bound(t['target'])})" if q["ratio"] >= t["target"]
+                  else f"**missed** (target {fmt_bound(t['target'])})")
+        w(f"| `{q['scenario']}` | {q['step_s'] * 1e3:g} ms | {q['rtf_dense']:.0f} | {q['rtf_stepping']:.0f} | "
+          f"{fmt_ratio(q['ratio'])} | {tg} | {q['steps_per_s_dense']:.0f} | {q['steps_per_s_stepping']:.0f} |")
+    w("")
+    w("*steps/s*: integrator steps (accepted and rejected) per simulated second. At 1 ms the integrator's own "
+      "step is mostly shorter than the communication step, so the two ways take nearly the same steps.")
+    w("")
+    w("![dense output against stepping to every point](benchmarks/plant_stepping.png)")
+    w("")
+    oc = plant.get("outputs_cost")
+    if oc:
+        w(f"The cost of reading the outputs: `Plant::outputs()` called 100 000 times at a fixed state (the plant "
+          f"{oc[0]['at_s']:g} s into the scenario at {oc[0]['step_s'] * 1e3:g} ms steps, `std::hint::black_box` "
+          "around the plant and the result), against the integration per communication step (the best wall of "
+          f"the whole scenario at {STEPPING_STEP * 1e3:g} ms with the dense output, no outputs read, over its points). "
+          "*in the loop*: the wall of the same run reading the outputs at every point, less the run without, per "
+          f"point (cache effects included; noisier). Target: ≤ {TARGETS['outputs_pct']:g} %.")
+        w("")
+        w("| scenario | `outputs()` per call | in the loop | integration per point | steps / points | share | target |")
+        w("| --- | --- | --- | --- | --- | --- | --- |")
+        for o in oc:
+            ok = o["percent"] <= TARGETS["outputs_pct"]
+            w(f"| `{o['scenario']}` | {fmt_ns(o['outputs_ns'])} | {fmt_ns(o['outputs_in_loop_ns'])} | "
+              f"{fmt_ns(o['integration_per_point_ns'])} | {o['steps'] / o['points']:.2f} | {o['percent']:.1f} % | "
+              + (f"**met** (≤ {TARGETS['outputs_pct']:g} %)" if ok else f"**missed** (target ≤ {TARGETS['outputs_pct']:g} %)")
+              + " |")
+        w("")
 
 
 def cosim_section(r: Run, w):
@@ -456,8 +601,8 @@ def cosim_section(r: Run, w):
       "the rest is the Python loop, fmpy's argument marshalling (ctypes arrays built per call) and its status "
       "checks. The Rust master makes 8 FFI calls per step (get x, y; set x, y; two doStep; four gets to record), "
       "each a direct call through a function pointer, so its time per step is the FMUs' own work: the "
-      "plant's integration (column *plant alone*), the plant's `outputs()` (twice per `doStep`, see the "
-      "Plant section) and the identifier's FMU layer (perf profile below).")
+      "plant's integration (column *plant alone*), the plant's `outputs()` (once per `doStep`, see *Plant "
+      "stepping*) and the identifier's FMU layer (perf profile below).")
     w("")
     rp = co.get("rust_profile")
     if rp and rp.get("dso_percent"):
@@ -480,6 +625,62 @@ def cosim_section(r: Run, w):
     w("| --- | --- | --- | --- |")
     for r in p["top"][:10]:
         w(f"| `{r['function']}` | {r['calls']} | {r['tottime_s'] * 1e3:.0f} ms | {r['cumtime_s'] * 1e3:.0f} ms |")
+    w("")
+
+
+def study_section(r: Run, w):
+    """The example study's throughput through the Rust master and through fmpy."""
+    st = r.study
+    if not st:
+        return
+    n, f, ag = st["native"], st["fmpy"], st["agreement"]
+    w("## Study throughput")
+    w("")
+    which = "all" if st["every"] == 1 else f"every {st['every']}th of the"
+    w(f"The points of the example study `{st['study']}` ({which} {st['points_in_study']} points: "
+      f"{st['points']}; each a coupled co-simulation of {st['stop_time']:g} s at {1 / st['step'] / 1e3:g} kHz, "
+      "scored into its row as the study engine does), one after another in one Python process without Dask, "
+      "through the Rust master (`NativeRunner`: one `touchdown-cosim serve` process, the FMU pair reset "
+      "between points) and through fmpy (`FmpyRunner`: the FMUs in this process), on the same points "
+      "(`touchdown-bench study`, `python/src/touchdown/bench/study.py`). CPU time = this process's "
+      "`time.process_time()` plus, for the Rust master, the serve process's utime + stime from "
+      "`/proc/<pid>/stat` around each point (read while it waits for the next request, so its start-up is "
+      "not counted; `getrusage(RUSAGE_CHILDREN)` counts a child only after it has exited, start-up "
+      f"included: {n['child_rusage_cpu_s']:.2f} s for the serve process's whole life against "
+      f"{n['child_cpu_s']:.2f} s over the points). Points per CPU second is what a free core gives; points per "
+      "wall second is what this run got on the shared machine.")
+    w("")
+    w("| master | points | failed | wall | CPU (this process + serve) | points per CPU second | points per wall second |")
+    w("| --- | --- | --- | --- | --- | --- | --- |")
+    for name, q in [("Rust master (`touchdown-cosim serve`)", n), ("fmpy", f)]:
+        w(f"| {name} | {q['points']} | {q['failed']} | {q['wall_s']:.1f} s | {q['cpu_s']:.1f} s "
+          f"({q['own_cpu_s']:.1f} + {q['child_cpu_s']:.1f}) | {q['points_per_cpu_s']:.1f} | "
+          f"{q['points_per_wall_s']:.1f} |")
+    w(f"| Rust master / fmpy | | | | | {fmt_ratio(st['ratio']['per_cpu_s'])} | {fmt_ratio(st['ratio']['per_wall_s'])} |")
+    w("")
+    w(f"Targets: ≥ {TARGETS['study_ratio']:g}× the fmpy path per CPU second "
+      + ("**met**" if st["ratio"]["per_cpu_s"] >= TARGETS["study_ratio"] else "**missed**")
+      + f"; ≥ {TARGETS['study_rate']:g} points per CPU second with the Rust master "
+      + ("**met**" if n["points_per_cpu_s"] >= TARGETS["study_rate"] else "**missed**") + ".")
+    w("")
+    if n["by_truth_class"]:
+        w("Per response class of the point (the row's `truth_class`, the plant's dominant truth class after the "
+          "warm-up, as the Rust master's row has it):")
+        w("")
+        w("| truth class | points | Rust master, points per CPU second | fmpy, points per CPU second | ratio |")
+        w("| --- | --- | --- | --- | --- |")
+        for k, q in n["by_truth_class"].items():
+            fq = f["by_truth_class"].get(k)
+            fv = f"{fq['points_per_cpu_s']:.1f}" if fq else "–"
+            ratio = st["ratio"]["by_truth_class"].get(k)
+            w(f"| {k} | {q['points']} | {q['points_per_cpu_s']:.1f} | {fv} | "
+              f"{fmt_ratio(ratio) if ratio else '–'} |")
+        w("")
+    w(f"The two masters' rows agree on {ag['same_classes']} of {ag['points']} points in every class column "
+      f"({', '.join(f'`{c}`' for c in ag['class_columns'])}, exactly) and on {ag['same_rows']} of {ag['points']} "
+      "in every result column as the table writes it (10 significant digits)"
+      + ("." if not ag["differing"] else
+         "; the points whose classes differ: " + ", ".join(str(d["point"]) for d in ag["differing"]) + "."))
     w("")
 
 
@@ -519,52 +720,78 @@ def misses_section(r: Run, w):
     """The targets missed, each with its profile."""
     co, plant, plant_alone, oid_factor = r.co, r.plant, r.plant_alone, r.oid_factor()
     pr, rk = plant["rust"], plant["scipy"]["RK45"]
-    misses = [x for x in r.rows if x[3] < x[4]]
+    misses = [x for x in r.rows if not x.met]
     w("## Targets missed")
     w("")
     if not misses:
         w("None in this run.")
-    for name, a, b, ratio, target in misses:
-        w(f"- **{name}**: {ratio:.1f}× against ≥ {target:g}×.")
-        if name.startswith("Rust master"):
-            r = next(r for r in co["rates"] if name.endswith(f"{r['rate_hz'] / 1e3:g} kHz"))
-            pa = plant_alone(r["rate_hz"])
-            parts = [f"Rust master {r['rust_us_per_step']:.2f} µs per step"]
+    for x in misses:
+        w(f"- **{x.name}**: {fmt_ratio(x.ratio, x.kind)} against {fmt_bound(x.target, x.kind)}.")
+        if x.name.startswith("Rust master"):
+            rr = next(q for q in co["rates"] if x.name.endswith(f"{q['rate_hz'] / 1e3:g} kHz"))
+            pa = plant_alone(rr["rate_hz"])
+            parts = [f"Rust master {rr['rust_us_per_step']:.2f} µs per step"]
             if pa:
-                parts.append(f"of which the plant's integration of {1e3 / r['rate_hz']:g} ms is {pa:.2f} µs")
+                parts.append(f"of which the plant's integration of {1e3 / rr['rate_hz']:g} ms is {pa:.2f} µs")
             if "outputs_ns" in pr:
-                parts.append(f"two `Plant::outputs()` calls per `doStep` ≈ {2 * pr['outputs_ns'] / 1e3:.2f} µs")
-            w("  Profile: " + ", ".join(parts) + f"; fmpy master {r['fmpy_us_per_step']:.1f} µs, of which the lean "
-              f"loop's {r['fmpy_lean_us_per_step']:.1f} µs is the floor of any fmpy master"
-              + (f"; the Rust master's own loop written with fmpy {r['fmpy_mirror_us_per_step']:.1f} µs "
-                 f"({r['ratio_mirror_over_rust']:.0f}×)" if "fmpy_mirror_us_per_step" in r else "") + ".")
-        elif name.startswith("Plant"):
-            rk1 = rk["wall_s"] / pr["wall_1ms_s"]
+                parts.append(f"one `Plant::outputs()` call per `doStep` ≈ {pr['outputs_ns'] / 1e3:.2f} µs")
+            w("  Profile: " + ", ".join(parts) + f"; fmpy master {rr['fmpy_us_per_step']:.1f} µs, of which the lean "
+              f"loop's {rr['fmpy_lean_us_per_step']:.1f} µs is the floor of any fmpy master"
+              + (f"; the Rust master's own loop written with fmpy {rr['fmpy_mirror_us_per_step']:.1f} µs "
+                 f"({rr['ratio_mirror_over_rust']:.0f}×)" if "fmpy_mirror_us_per_step" in rr else "") + ".")
+        elif x.name.startswith("Plant, dense output"):
+            rub = "full rub" in x.name
+            for q in stepping_rows(plant):
+                if q["full_rub"] == rub and q["ratio"] < q["target"]:
+                    w(f"  - `{q['scenario']}`: {fmt_ratio(q['ratio'])} against {fmt_bound(q['target'])}; RTF "
+                      f"{q['rtf_dense']:.0f} dense, {q['rtf_stepping']:.0f} stepping to every point; integrator "
+                      f"steps per simulated second {q['steps_per_s_dense']:.0f} dense, "
+                      f"{q['steps_per_s_stepping']:.0f} stepping (stepping takes "
+                      f"{q['steps_stepping'] / max(q['steps_dense'], 1):.2f}× the steps).")
+            w(f"  Profile: the dense output saves the steps that the communication points cut. Where the "
+              f"integrator's own step is already shorter than {STEPPING_STEP * 1e3:g} ms (more than "
+              f"{1 / STEPPING_STEP:.0f} steps per simulated second with the dense output) few points fall inside "
+              "a step, so there are few steps to save; where it is longer the steps fall by more than the wall "
+              "time, and the rest is the work the dense output does at every point (the state from the "
+              "continuous extension, the contact and the truth window there; see the Plant section's 0.1 ms "
+              "against 1 ms runs).")
+        elif x.name.startswith("Plant, one `outputs()`"):
+            for o in plant.get("outputs_cost", []):
+                w(f"  - `{o['scenario']}`: {fmt_ns(o['outputs_ns'])} per call at {o['at_s']:g} s against "
+                  f"{fmt_ns(o['integration_per_point_ns'])} of integration per point ({o['percent']:.1f} %).")
+        elif x.name.startswith("Plant"):
+            n_pts, n_1ms = round(plant["stop_time"] / plant["dt_out"]), round(plant["stop_time"] / 1e-3)
             w(f"  Profile: per right-hand-side evaluation the Rust code is "
-              f"{(rk['wall_s'] / rk['nfev']) / (pr['wall_1ms_s'] / max(pr['steps_1ms'] * 6, 1)):.0f}× faster, but it "
-              f"steps to every {plant['dt_out'] * 1e3:g} ms communication point ({pr['steps']} steps against "
-              f"{pr['steps_1ms']} at 1 ms: the plant has no dense output) while `solve_ivp` takes its own steps and "
-              f"interpolates the `t_eval` grid ({rk['nfev']} evaluations). Against the Rust plant stepping to 1 ms "
-              f"points the ratio is {rk1:.0f}×. Fix (rotor-dynamics): dense output (the Dormand–Prince pair has a "
-              "free 4th-order interpolant) so that communication points do not cut the steps.")
+              f"{(rk['wall_s'] / rk['nfev']) / (pr['wall_1ms_s'] / max(pr['steps_1ms'] * 6, 1)):.0f}× faster. With the "
+              f"dense output it takes {pr['steps']} steps at {plant['dt_out'] * 1e3:g} ms points against "
+              f"{pr['steps_1ms']} at 1 ms, while `solve_ivp` makes {rk['nfev']} evaluations; the run at "
+              f"{plant['dt_out'] * 1e3:g} ms takes {pr['wall_s'] / pr['wall_1ms_s']:.2f}× the wall time of the run "
+              f"at 1 ms for {pr['steps'] / max(pr['steps_1ms'], 1):.2f}× the steps: "
+              f"{fmt_ns((pr['wall_s'] - pr['wall_1ms_s']) * 1e9 / max(n_pts - n_1ms, 1))} per further communication "
+              "point, the work of `advance_to` at a point inside a step (the state from the continuous extension, "
+              "the contact and the truth window there). Against the Rust plant at 1 ms points the "
+              f"ratio is {rk['wall_s'] / pr['wall_1ms_s']:.0f}×.")
+        elif x.name.startswith("Study"):
+            st = r.study
+            n, f = st["native"], st["fmpy"]
+            w(f"  Profile: per point the Rust master spends {1e3 * n['cpu_s'] / n['points']:.1f} ms of CPU, of "
+              f"which {1e3 * n['child_cpu_s'] / n['points']:.1f} ms in the serve process (the co-simulation of "
+              f"{st['stop_time']:g} s at {1 / st['step'] / 1e3:g} kHz and the series it sends) and "
+              f"{1e3 * n['own_cpu_s'] / n['points']:.1f} ms in this process (the request, decoding the series, "
+              f"scoring the row); fmpy {1e3 * f['cpu_s'] / f['points']:.1f} ms, all in this process.")
         else:
             w("  Profile: see the identifier section (per-push costs and the streaming profile).")
-    r10 = next((r for r in co["rates"] if r["rate_hz"] == 1e4), None)
-    saving = (f"{100 * 1.5 * pr.get('outputs_ns', 0) / 1e3 / r10['rust_us_per_step']:.0f} %" if r10 else "a share")
-    if any(m_[0].startswith("Rust master") for m_ in misses):
+    if any(m_.name.startswith("Rust master") for m_ in misses):
         w("")
         w("Why the masters' ratio falls short: fmpy's cost per step is fixed Python work (the loop, ctypes "
           "marshalling, status checks, and in `scripts/cosim.py` reading 25 outputs per step), while the Rust "
           "master's cost per step is the FMUs' own work. At 1 kHz each step carries 1 ms of contact dynamics, so "
           "physics dominates and no master can be much cheaper than the plant. At 10 and 100 kHz the physics per "
-          "step is small and the FMUs' per-step overhead dominates the Rust master: RotorTdb's `do_step` "
-          "(`rotor-tdb/src/lib.rs`) calls `Plant::outputs()` twice, once before the step only for its event "
-          "log even when logging is off, and `outputs()` walks the 100 truth bins twice (`classify()` and "
-          "`stats()` in `crates/rotor-dynamics/src/truth.rs`); the OrbitIdentifier FMU layer costs "
-          + (f"about {oid_factor:.0f} times" if oid_factor else "more than") + " the detector's push (perf profile above). Removing the first `outputs()` call and computing the "
-          "truth statistics once per call would save about " + saving + " of the Rust master's time at 10 kHz "
-          "(estimate from the figures above, not measured). The Rust master itself (`crates/cosim`) is a small "
-          "share of its own profile.")
+          "step is small and the FMUs' per-step overhead weighs more in the Rust master: RotorTdb's `do_step` "
+          "(`rotor-tdb/src/lib.rs`) reads `Plant::outputs()` once (a second time only for its event log, when "
+          "logging is on), and the OrbitIdentifier FMU layer costs "
+          + (f"about {oid_factor:.0f} times" if oid_factor else "more than") + " the detector's push (perf profile "
+          "above). The Rust master itself (`crates/cosim`) is a small share of its own profile.")
     w("")
 
 
@@ -585,8 +812,9 @@ def closing_section(r: Run, w):
     w("scripts/bench --quick  # shorter runs")
     w("```")
     w("")
-    w("Pieces: `touchdown-bench identifier`, `touchdown-bench plant`, `touchdown-bench cosim` (modules "
-      "`touchdown.bench.identifier`, `.plant`, `.cosim`; each writes a JSON file), `touchdown-bench report` "
+    w("Pieces: `touchdown-bench identifier`, `touchdown-bench plant`, `touchdown-bench cosim`, `touchdown-bench "
+      "study` (modules `touchdown.bench.identifier`, `.plant`, `.cosim`, `.study`; each writes a JSON file), "
+      "`touchdown-bench report` "
       "(this page); the Rust sides are the bench targets `reference_compare` of crates `orbit-id` and "
       "`rotor-dynamics`; the references are in `python/src/touchdown/reference/`. The raw figures of this run "
       "are in `docs/benchmarks/results.json`.")
@@ -596,14 +824,15 @@ def write(r: Run, docs: Path):
     """docs/benchmarks.md, its figures in docs/benchmarks/ and the raw figures of the run."""
     figs = docs / "benchmarks"
     figs.mkdir(parents=True, exist_ok=True)
-    plots.draw(r.ident, r.plant, r.co, r.rows, figs)
+    plots.draw(r.ident, r.plant, r.co, r.rows, figs, stepping_rows(r.plant))
     lines: list[str] = []
-    for section in (header_and_summary, identifier_section, plant_section, cosim_section, memory_section,
-                    misses_section, closing_section):
+    for section in (header_and_summary, identifier_section, plant_section, plant_stepping_section, cosim_section,
+                    study_section, memory_section, misses_section, closing_section):
         section(r, lines.append)
     (docs / "benchmarks.md").write_text("\n".join(lines) + "\n")
     # Raw figures (without the bulky series).
     raw = {"machine": r.machine, "date": r.today, "quick": r.quick, "load_start": r.load0, "load_end": r.load1,
            "identifier": r.ident, "plant": r.plant, "cosim": {k: v for k, v in r.co.items() if k != "memory"},
+           "study": r.study,
            "memory": {k: v for k, v in r.co["memory"].items() if not k.endswith("samples")}}
     (figs / "results.json").write_text(json.dumps(raw, indent=1))

@@ -10,32 +10,37 @@ import numpy as np
 from . import save
 
 
-def draw(ident: dict, plant: dict, co: dict, rows: list, figs: Path):
-    """Every figure of the page into `figs`; `rows` are the summary's comparisons."""
+def draw(ident: dict, plant: dict, co: dict, rows: list, figs: Path, stepping: list | None = None):
+    """Every figure of the page into `figs`; `rows` are the summary's comparisons
+    (touchdown.bench.report.Row), `stepping` the plant's stepping rows at the targets'
+    communication step, each with its target (report.stepping_rows)."""
     best = plant["scipy_best"]
-    ratios(rows, co, best, figs)
+    ratios(rows, figs)
     identifier_window(ident, figs)
     plant_agreement(plant, figs)
     plant_scaling(plant, best, figs)
+    if stepping:
+        plant_stepping(plant, stepping, figs)
     cosim(co, figs)
     memory(co, figs)
 
 
-def ratios(rows, co, best, figs: Path):
-    """ratios.png: the speed-ups of the summary against their targets."""
-    fig, ax = plt.subplots(figsize=(8, 3.8))
-    labels = ["id vs NumPy\nvectorised", "id vs NumPy\nstreaming", "plant vs\nRK45", f"plant vs\n{best} (best)"] + [
-        f"master\n{r['rate_hz'] / 1e3:g} kHz" for r in co["rates"]]
-    vals = [row[3] for row in rows]
-    tg = [row[4] for row in rows]
+def ratios(rows, figs: Path):
+    """ratios.png: the speed-ups of the summary against their targets (the rows that are a
+    speed-up; the shares and rates are in the table only)."""
+    rows = [row for row in rows if row.kind == "×"]
+    fig, ax = plt.subplots(figsize=(max(8, 0.85 * len(rows)), 3.8))
+    labels = [row.label or row.name for row in rows]
+    vals = [row.ratio for row in rows]
+    tg = [row.target for row in rows]
     colors = ["C2" if v >= t else "C3" for v, t in zip(vals, tg)]
     x = np.arange(len(vals))
     ax.bar(x, vals, color=colors)
     ax.scatter(x, tg, marker="_", s=900, color="k", zorder=3, label="target")
     for xi, v in zip(x, vals):
-        ax.text(xi, v * 1.08, f"{v:.0f}×", ha="center", fontsize=8)
+        ax.text(xi, v * 1.08, f"{v:.0f}×" if v >= 10 else f"{v:.2f}×", ha="center", fontsize=8)
     ax.set_yscale("log")
-    ax.set_xticks(x, labels, fontsize=8)
+    ax.set_xticks(x, labels, fontsize=7)
     ax.set_ylabel("speed-up of the Rust code (×)")
     ax.set_title("Speed-ups measured in one run (green: target met, red: missed)")
     ax.legend(fontsize=8, loc="upper left")
@@ -107,6 +112,36 @@ def plant_scaling(plant, best, figs: Path):
     a2.set_title("Rust plant, 1 ms steps, integration only")
     a2.legend(fontsize=7)
     save(fig, figs / "plant_scaling.png", 110)
+
+
+def plant_stepping(plant, stepping, figs: Path):
+    """plant_stepping.png: per reference scenario, the dense output's speed-up over stepping to
+    every communication point, at both communication steps, with its target."""
+    names = [q["scenario"] for q in stepping]
+    steps = sorted({q["step_s"] for q in plant["stepping"]})
+    fig, ax = plt.subplots(figsize=(9, 3.8))
+    x = np.arange(len(names))
+    width = 0.8 / len(steps)
+    for j, step in enumerate(steps):
+        by = {q["scenario"]: q["ratio"] for q in plant["stepping"] if q["step_s"] == step}
+        vals = [by.get(n, np.nan) for n in names]
+        xs = x + (j - (len(steps) - 1) / 2) * width
+        target_step = abs(step - stepping[0]["step_s"]) < 1e-12
+        colors = (["C2" if v >= q["target"] else "C3" for v, q in zip(vals, stepping)] if target_step
+                  else ["0.7"] * len(vals))
+        ax.bar(xs, vals, width, color=colors, label=f"{step * 1e3:g} ms" + (" (target step)" if target_step else ""))
+        for xi, v in zip(xs, vals):
+            ax.text(xi, v + 0.03, f"{v:.2f}", ha="center", fontsize=7)
+    ax.scatter(x, [q["target"] for q in stepping], marker="_", s=900, color="k", zorder=3, label="target")
+    ax.axhline(1.0, color="k", lw=0.6, ls=":")
+    top = max([q["ratio"] for q in plant["stepping"]] + [q["target"] for q in stepping])
+    ax.set_ylim(0, 1.3 * top)
+    ax.set_xticks(x, [n.replace("_", "\n", 1) for n in names], fontsize=7)
+    ax.set_ylabel("stepping wall / dense wall (×)")
+    ax.set_title("Plant: dense output against stepping to every communication point (green: target met, red: missed)",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="upper right", ncol=3)
+    save(fig, figs / "plant_stepping.png", 110)
 
 
 def cosim(co, figs: Path):

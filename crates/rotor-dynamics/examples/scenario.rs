@@ -70,7 +70,9 @@ fn run_csv(name: &str, out: &str, dt: f64) -> Result<(), String> {
 }
 
 /// Best of three wall times of the scenario at communication step `step`, reading the outputs
-/// at every point, and the integrator steps taken.
+/// at every point, and the integrator steps taken. (The plant step of `scripts/bench` measures
+/// the same at 0.1 and 1 ms for docs/benchmarks.md: `benches/reference_compare.rs`, section
+/// `stepping`.)
 fn timed(sc: &scenarios::Scenario, dense_output: bool, step: f64) -> Result<(f64, u64), String> {
     let mut best = f64::INFINITY;
     let mut steps = 0;

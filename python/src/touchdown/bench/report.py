@@ -636,9 +636,10 @@ def study_section(r: Run, w):
     n, f, ag = st["native"], st["fmpy"], st["agreement"]
     w("## Study throughput")
     w("")
-    which = "all" if st["every"] == 1 else f"every {st['every']}th of the"
-    w(f"The points of the example study `{st['study']}` ({which} {st['points_in_study']} points: "
-      f"{st['points']}; each a coupled co-simulation of {st['stop_time']:g} s at {1 / st['step'] / 1e3:g} kHz, "
+    which = (f"all {st['points']} points" if st["every"] == 1 else
+             f"every {st['every']}th of the {st['points_in_study']} points: {st['points']}")
+    w(f"The points of the example study `{st['study']}` ({which}; each a coupled co-simulation of "
+      f"{st['stop_time']:g} s at {1 / st['step'] / 1e3:g} kHz, "
       "scored into its row as the study engine does), one after another in one Python process without Dask, "
       "through the Rust master (`NativeRunner`: one `touchdown-cosim serve` process, the FMU pair reset "
       "between points) and through fmpy (`FmpyRunner`: the FMUs in this process), on the same points "
@@ -771,14 +772,32 @@ def misses_section(r: Run, w):
               "point, the work of `advance_to` at a point inside a step (the state from the continuous extension, "
               "the contact and the truth window there). Against the Rust plant at 1 ms points the "
               f"ratio is {rk['wall_s'] / pr['wall_1ms_s']:.0f}×.")
-        elif x.name.startswith("Study"):
+        elif x.name.startswith("Study") and x.kind == "×":
             st = r.study
             n, f = st["native"], st["fmpy"]
+            by = st["ratio"]["by_truth_class"]
             w(f"  Profile: per point the Rust master spends {1e3 * n['cpu_s'] / n['points']:.1f} ms of CPU, of "
               f"which {1e3 * n['child_cpu_s'] / n['points']:.1f} ms in the serve process (the co-simulation of "
               f"{st['stop_time']:g} s at {1 / st['step'] / 1e3:g} kHz and the series it sends) and "
               f"{1e3 * n['own_cpu_s'] / n['points']:.1f} ms in this process (the request, decoding the series, "
-              f"scoring the row); fmpy {1e3 * f['cpu_s'] / f['points']:.1f} ms, all in this process.")
+              f"scoring the row); fmpy {1e3 * f['cpu_s'] / f['points']:.1f} ms, all in this process. Per truth "
+              "class the ratio is " + ", ".join(f"{fmt_ratio(v)} on {k}" for k, v in by.items())
+              + ": both masters run the same FMUs, so where the plant's own integration is most of a point's "
+              "cost the ratio tends to 1, and fmpy's fixed cost per step matters only on the cheap points.")
+        elif x.name.startswith("Study"):
+            n = r.study["native"]
+            cls = n["by_truth_class"]
+            if cls:
+                slow_name, slow = min(cls.items(), key=lambda kv: kv[1]["points_per_cpu_s"])
+                rest_pts = n["points"] - slow["points"]
+                rest_cpu = n["cpu_s"] - slow["cpu_s"]
+                w("  Profile: the Rust master's points per CPU second by truth class: "
+                  + ", ".join(f"{k} {q['points_per_cpu_s']:.1f} ({q['points']} points)" for k, q in cls.items())
+                  + f". The {slow['points']} {slow_name} points take {100 * slow['cpu_s'] / n['cpu_s']:.0f} % of its "
+                  f"CPU time, {100 * slow['child_cpu_s'] / slow['cpu_s']:.0f} % of that in the serve process (the "
+                  "co-simulation itself; the identifier's work per step does not depend on the response, the "
+                  f"plant's does); the other {rest_pts} points run at {rest_pts / rest_cpu:.1f} points per CPU second."
+                  if rest_cpu > 0 else "")
         else:
             w("  Profile: see the identifier section (per-push costs and the streaming profile).")
     if any(m_.name.startswith("Rust master") for m_ in misses):

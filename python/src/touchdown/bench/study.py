@@ -2,12 +2,14 @@
 
     touchdown-bench study OUT.json [--quick]
 
-The points of studies/friction_unbalance.toml (all 320; every 8th in the quick mode), each
-resolved and scored as the study engine does (touchdown.study.spec.tasks, runners.metrics),
-run one after another in this process, without Dask, first through `NativeRunner` (one
-long-lived `touchdown-cosim serve` process, the FMU pair reset between points) and then
-through `FmpyRunner` (the FMUs loaded into this process), on the same points. Each runner
-first runs the first point once, untimed (the first use of the instances).
+The points of studies/friction_unbalance.toml (all 320; every 8th in the quick mode, which on
+its 20 x 16 grid, unbalance varying fastest, keeps only two of the 16 unbalances and none of the
+full rub points, so the quick rates are not the study's), each resolved and scored as the study
+engine does (touchdown.study.spec.tasks, runners.metrics), run one after another in this
+process, without Dask, first through `NativeRunner` (one long-lived `touchdown-cosim serve`
+process, the FMU pair reset between points) and then through `FmpyRunner` (the FMUs loaded into
+this process), on the same points. Each runner first runs the first point once, untimed (the
+first use of the instances).
 
 Time per point and in total: wall time (`time.perf_counter`) and CPU time, which is this
 process's `time.process_time()` (the Python side, and under fmpy the FMUs too) plus, for the

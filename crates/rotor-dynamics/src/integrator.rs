@@ -565,14 +565,12 @@ mod tests {
     use super::*;
     use crate::params::PlantParams;
 
-    #[test]
-    fn fifth_order_on_free_flight() {
-        // Free flight with unbalance is smooth: halving h reduces the error ~32×.
+    /// Free flight with unbalance from the centre (smooth): model, inputs, start state.
+    fn free_flight() -> (Model, Discrete, State) {
         let p = PlantParams {
             unbalance: 2e-5,
             ..Default::default()
         };
-        let m = Model::new(&p);
         let d = Discrete {
             amb_fx: 0.0,
             amb_fy: 0.0,
@@ -583,16 +581,26 @@ mod tests {
         y[IW] = p.initial_speed;
         y[ITI] = 293.15;
         y[ITR] = 293.15;
-        let run = |h: f64, steps: usize| {
-            let mut s = Stepper::new(y, h);
-            s.k[0] = m.rhs(&y, &d).unwrap();
-            for _ in 0..steps {
-                s.stages(&m, &d, h).unwrap();
-                s.y = s.y_trial;
-                s.k[0] = s.k[STAGES - 1];
-            }
-            s.y
-        };
+        (Model::new(&p), d, y)
+    }
+
+    /// `steps` fixed steps of `h` from `y`, no error control.
+    fn fixed_steps(m: &Model, d: &Discrete, y: State, h: f64, steps: usize) -> State {
+        let mut s = Stepper::new(y, h);
+        s.k[0] = m.rhs(&y, d).unwrap();
+        for _ in 0..steps {
+            s.stages(m, d, h).unwrap();
+            s.y = s.y_trial;
+            s.k[0] = s.k[STAGES - 1];
+        }
+        s.y
+    }
+
+    #[test]
+    fn fifth_order_on_free_flight() {
+        // Free flight with unbalance is smooth: halving h reduces the error ~32×.
+        let (m, d, y) = free_flight();
+        let run = |h: f64, steps: usize| fixed_steps(&m, &d, y, h, steps);
         let reference = run(1e-6, 2000);
         let e1 = (run(2e-4, 10)[IX] - reference[IX]).abs();
         let e2 = (run(1e-4, 20)[IX] - reference[IX]).abs();
@@ -609,33 +617,9 @@ mod tests {
         // on the start state, ends on the new state to rounding, and its error at mid-step
         // against a fine reference falls at least 20 times when h is halved (a local error of
         // h^5 or better; 62 times is measured, the mid-step being a point of higher order).
-        let p = PlantParams {
-            unbalance: 2e-5,
-            ..Default::default()
-        };
-        let m = Model::new(&p);
-        let d = Discrete {
-            amb_fx: 0.0,
-            amb_fy: 0.0,
-            impact_velocity: 0.1,
-            race_locked: false,
-        };
+        let (m, d, y) = free_flight();
         let tol = Tolerances::new(&m, 1.0, 1.0, 1e-12);
-        let mut y = State::zeros();
-        y[IW] = p.initial_speed;
-        y[ITI] = 293.15;
-        y[ITR] = 293.15;
-        let fine = |t: f64| {
-            let n = 4000;
-            let mut s = Stepper::new(y, t / n as f64);
-            s.k[0] = m.rhs(&y, &d).unwrap();
-            for _ in 0..n {
-                s.stages(&m, &d, t / n as f64).unwrap();
-                s.y = s.y_trial;
-                s.k[0] = s.k[STAGES - 1];
-            }
-            s.y
-        };
+        let fine = |t: f64| fixed_steps(&m, &d, y, t / 4000.0, 4000);
         let mid_error = |h: f64| {
             let mut s = Stepper::new(y, h);
             let Ok(Step::Accepted(a)) = s.step(&m, &d, &tol, 1.0, h, |_, _| None) else {

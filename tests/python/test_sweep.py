@@ -246,11 +246,14 @@ def test_interrupt_then_resume(tmp_path, scheduler):
         [plant.unbalance]
         min = 1e-6
         max = 1e-5
-        points = 10
+        points = 80
         [plant.friction_coefficient]
         values = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
     """)
-    n = 60  # enough points that the native master is still running when the interrupt comes
+    # Enough points that the native master is still running when the interrupt comes: a point
+    # costs it about 10 ms here, and on a loaded machine the interrupt can take a second or
+    # more to reach the running study.
+    n = 480
     proc = subprocess.Popen([sys.executable, str(ROOT / "scripts" / "sweep.py"), str(p), "--workers", "1",
                              "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60
@@ -264,7 +267,7 @@ def test_interrupt_then_resume(tmp_path, scheduler):
     assert "resume" in err
     first = out.read_bytes()
     done = len(table.read_table(out))
-    assert 3 <= done < n, "interrupted part way"
+    assert 3 <= done < n, f"interrupted part way: {done} of {n} points done"
     with out.open("ab") as f:
         f.write(b"0123456789abcdef,7,5e-06,0.2,1,0.0")  # a row cut short by a crash
     s = spec.load_study(p)

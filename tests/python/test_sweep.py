@@ -246,16 +246,18 @@ def test_interrupt_then_resume(tmp_path, scheduler):
         [plant.unbalance]
         min = 1e-6
         max = 1e-5
-        points = 80
+        points = 40
         [plant.friction_coefficient]
         values = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
     """)
-    # Enough points that the native master is still running when the interrupt comes: a point
-    # costs it about 10 ms here, and on a loaded machine the interrupt can take a second or
-    # more to reach the running study.
-    n = 480
+    # Enough points that the native master is still running when the interrupt comes (a point
+    # costs it about 10 ms here).
+    n = 240
+    # The study gets Ctrl-C's default handling even when this test runs where SIGINT is ignored
+    # (a background job of a non-interactive shell), which its children would inherit.
     proc = subprocess.Popen([sys.executable, str(ROOT / "scripts" / "sweep.py"), str(p), "--workers", "1",
-                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and proc.poll() is None:
         if out.exists() and out.read_text().count("\n") >= 4:  # the header and three points

@@ -1,6 +1,11 @@
 //! The Windows build of `touchdown-cosim` under Wine, coupling the packaged FMUs' win64 DLLs,
 //! against the Linux build on their linux64 binaries: the same co-simulations must give the
-//! same classes at every communication point and the same Reals to round-off.
+//! same classes at every communication point, and the same Reals to round-off when every
+//! communication point ends an integrator step (`dense_output = false`: the arithmetic of the
+//! two builds is the same). With the dense output (the default) the integrator's steps run
+//! free of the communication points, so the last-bit differences of the two C libraries' sin,
+//! cos and exp can make the two builds choose different steps: there the Reals must agree
+//! within the integrator's tolerance.
 //!
 //! Run by `scripts/test-windows`, which builds the Windows master and names it in
 //! TOUCHDOWN_WINDOWS_COSIM; the Linux master is `target/release/touchdown-cosim` and the FMUs
@@ -12,6 +17,11 @@ use std::process::Command;
 /// Relative difference, against the largest magnitude of the column, that still counts as
 /// round-off (the two builds use different compilers and C libraries for sin, cos, exp).
 const ROUND_OFF: f64 = 1e-9;
+
+/// Relative difference, against the largest magnitude of the column, within the integrator's
+/// tolerance: its `abs_tol` (1e-8 m) is 4e-5 of the reference machine's 0.25 mm clearance and
+/// `rel_tol` is 1e-5; 1.4e-5 was measured (pendulum_reference, y, 4 nm).
+const WITHIN_TOLERANCE: f64 = 1e-4;
 
 struct Csv {
     header: Vec<String>,
@@ -34,11 +44,17 @@ fn read_csv(path: &Path) -> Csv {
     Csv { header, rows }
 }
 
-fn co_simulate(command: &mut Command, name: &str, csv: &Path) {
+/// Co-simulates scenario `name` for 0.6 s into `csv`, with its own start values, or with those
+/// of the file `params` when given.
+fn co_simulate(command: &mut Command, name: &str, params: Option<&Path>, csv: &Path) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    match params {
+        Some(file) => command.arg("--params").arg(file),
+        None => command.args(["--scenario", name]),
+    };
     let out = command
         .current_dir(&root)
-        .args(["--scenario", name, "--stop-time", "0.6", "--csv"])
+        .args(["--stop-time", "0.6", "--csv"])
         .arg(csv)
         .output()
         .unwrap_or_else(|e| panic!("cannot start {command:?}: {e}"));
@@ -66,11 +82,39 @@ fn windows_master_on_the_win64_dlls_matches_linux() {
     );
     let dir = std::env::temp_dir().join(format!("touchdown-windows-master-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for name in ["pendulum_reference", "full_rub_seized_race"] {
-        let on_linux = dir.join(format!("{name}.linux.csv"));
-        let on_windows = dir.join(format!("{name}.windows.csv"));
-        co_simulate(&mut Command::new(&linux), name, &on_linux);
-        co_simulate(Command::new(&wine).arg(&exe), name, &on_windows);
+    let cases = ["pendulum_reference", "full_rub_seized_race"]
+        .into_iter()
+        .flat_map(|name| [(name, false), (name, true)]);
+    for (name, dense) in cases {
+        // Stepping to every point: the scenario's start values with dense_output = false.
+        let params = (!dense).then(|| {
+            let file = root.join(format!("scenarios/{name}.json"));
+            let mut values: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+            values["dense_output"] = false.into();
+            let path = dir.join(format!("{name}.stepping.json"));
+            std::fs::write(&path, values.to_string()).unwrap();
+            path
+        });
+        let (label, allowed) = if dense {
+            ("dense output", WITHIN_TOLERANCE)
+        } else {
+            ("stepping to every point", ROUND_OFF)
+        };
+        let on_linux = dir.join(format!("{name}.{dense}.linux.csv"));
+        let on_windows = dir.join(format!("{name}.{dense}.windows.csv"));
+        co_simulate(
+            &mut Command::new(&linux),
+            name,
+            params.as_deref(),
+            &on_linux,
+        );
+        co_simulate(
+            Command::new(&wine).arg(&exe),
+            name,
+            params.as_deref(),
+            &on_windows,
+        );
         let (a, b) = (read_csv(&on_linux), read_csv(&on_windows));
         assert_eq!(a.header, b.header, "{name}: columns");
         assert_eq!(a.rows.len(), b.rows.len(), "{name}: rows");
@@ -79,7 +123,11 @@ fn windows_master_on_the_win64_dlls_matches_linux() {
             let integer = column == "orbit_class" || column == "orbit_truth";
             if integer {
                 for (k, (ra, rb)) in a.rows.iter().zip(&b.rows).enumerate() {
-                    assert_eq!(ra[c], rb[c], "{name}: {column} at row {k} (time {})", ra[0]);
+                    assert_eq!(
+                        ra[c], rb[c],
+                        "{name}, {label}: {column} at row {k} (time {})",
+                        ra[0]
+                    );
                 }
                 continue;
             }
@@ -95,12 +143,12 @@ fn windows_master_on_the_win64_dlls_matches_linux() {
                 differing += usize::from(x.to_bits() != y.to_bits());
             }
             println!(
-                "{name}: {column}: {differing} of {} values differ, largest difference {worst:e} (largest magnitude {scale:e})",
+                "{name}, {label}: {column}: {differing} of {} values differ, largest difference {worst:e} (largest magnitude {scale:e})",
                 a.rows.len()
             );
             assert!(
-                worst <= ROUND_OFF * scale,
-                "{name}: {column} differs by {worst:e}, more than round-off ({ROUND_OFF:e} of {scale:e})"
+                worst <= allowed * scale,
+                "{name}, {label}: {column} differs by {worst:e}, more than {allowed:e} of {scale:e}"
             );
         }
     }

@@ -371,6 +371,9 @@ struct Pending {
     y: State,
     /// The step control at `step.t0`.
     control: Control,
+    /// The contact at the step's end (the integration's state; evaluated again when decoded).
+    #[serde(skip)]
+    end: ContactState,
 }
 
 /// How [`Plant::step_to`] steps.
@@ -433,6 +436,10 @@ impl<'de> Deserialize<'de> for Plant {
             state: saved.state,
         };
         plant.state.contact = plant.contact_now();
+        let model = &plant.settings.model;
+        if let Some(p) = &mut plant.state.pending {
+            p.end = model.contact(plant.state.stepper.state(), &plant.state.disc);
+        }
         Ok(plant)
     }
 }
@@ -538,7 +545,7 @@ impl Plant {
                     format!("a time in the pending step, from {t0} s to before {front} s"),
                 );
             }
-            if !(front <= t0 + h * (1.0 + 1e-9) && front >= t0 + h * (1.0 - 1e-9)) {
+            if !((front - t0 - h).abs() <= 1e-9 * h) {
                 return refuse(
                     "pending step length",
                     h,
@@ -762,9 +769,8 @@ impl Plant {
                 return Ok(());
             }
             // The rest of the pending step.
-            let t = p.t;
+            let (t, end) = (p.t, p.end);
             self.state.pending = None;
-            let end = self.contact_now();
             self.record(t, t_front - t, self.state.contact.in_contact, &end);
             self.state.contact = end;
         }
@@ -876,6 +882,7 @@ impl Plant {
             t,
             y,
             control: accepted.control,
+            end: accepted.end,
         });
     }
 

@@ -66,6 +66,16 @@ def _parameter_set(name: str, values: dict, types: dict[str, str]) -> str:
         </ssd:ParameterBindings>"""
 
 
+def _component(name: str, fmu: Path, connectors, values: dict) -> str:
+    """An SSD component: the FMU under resources/, its connectors and its parameter values."""
+    return f"""      <ssd:Component name="{name}" type="application/x-fmu-sharedlibrary" source="resources/{fmu.name}">
+        <ssd:Connectors>
+{_connectors(connectors)}
+        </ssd:Connectors>
+{_parameter_set(name, values, _types(fmu))}
+      </ssd:Component>"""
+
+
 def build(scenario: str, out: Path, step: float = 1e-4) -> Path:
     values, entry = load_scenario(scenario)
     plant_fmu = FMU_DIR / PLANT_FMU
@@ -78,18 +88,8 @@ def build(scenario: str, out: Path, step: float = 1e-4) -> Path:
     xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">
   <ssd:System name="touchdown" description={quoteattr(entry["description"])}>
     <ssd:Elements>
-      <ssd:Component name="plant" type="application/x-fmu-sharedlibrary" source="resources/RotorTdb.fmu">
-        <ssd:Connectors>
-{_connectors(PLANT_CONNECTORS)}
-        </ssd:Connectors>
-{_parameter_set("plant", values, _types(plant_fmu))}
-      </ssd:Component>
-      <ssd:Component name="identifier" type="application/x-fmu-sharedlibrary" source="resources/OrbitIdentifier.fmu">
-        <ssd:Connectors>
-{_connectors(ID_CONNECTORS)}
-        </ssd:Connectors>
-{_parameter_set("identifier", id_values, _types(id_fmu))}
-      </ssd:Component>
+{_component("plant", plant_fmu, PLANT_CONNECTORS, values)}
+{_component("identifier", id_fmu, ID_CONNECTORS, id_values)}
     </ssd:Elements>
     <ssd:Connections>
       <ssd:Connection startElement="plant" startConnector="x" endElement="identifier" endConnector="x"/>

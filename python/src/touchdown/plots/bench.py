@@ -76,10 +76,9 @@ def identifier_window(ident, figs: Path):
 def plant_agreement(plant, figs: Path):
     """plant_agreement.png: the distance between the Rust and the SciPy rotor centres."""
     fig, ax = plt.subplots(figsize=(8, 3.4))
-    ag = plant["agreement"]
-    ax.semilogy(ag["t_series"], np.maximum(ag["d_series"], 1e-9), label=f"{plant['scenario']}")
-    ag2 = plant["second"]["agreement"]
-    ax.semilogy(ag2["t_series"], np.maximum(ag2["d_series"], 1e-9), label=plant["second"]["scenario"])
+    for run in (plant, plant["second"]):
+        ag = run["agreement"]
+        ax.semilogy(ag["t_series"], np.maximum(ag["d_series"], 1e-9), label=run["scenario"])
     ax.axhline(0.01, color="k", ls=":", lw=0.8, label="1 % of the clearance")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("|p_Rust − p_SciPy| / c")

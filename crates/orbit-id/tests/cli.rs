@@ -1,7 +1,7 @@
 //! Runs the `orbit-id` binary on small generated files.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fixtures::synth;
@@ -138,6 +138,22 @@ fn csv_to_stdout_with_selected_columns_in_micrometres() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// Runs the tool on a file of `content` in `d` with `--clearance clearance` and output `out`;
+/// checks that it failed (exit code 1) and wrote nothing; gives its standard error.
+fn refused(d: &Path, clearance: &str, content: &str, out: &Path) -> String {
+    let input = d.join("input.csv");
+    std::fs::write(&input, content).unwrap();
+    let res = bin()
+        .args(["--clearance", clearance, "-o"])
+        .arg(out)
+        .arg(&input)
+        .output()
+        .unwrap();
+    assert_eq!(res.status.code(), Some(1));
+    assert!(!out.exists(), "a partial output was written");
+    String::from_utf8_lossy(&res.stderr).into_owned()
+}
+
 #[test]
 fn bad_files_fail_naming_the_line_and_write_nothing() {
     let d = dir("bad");
@@ -149,32 +165,12 @@ fn bad_files_fail_naming_the_line_and_write_nothing() {
         ("time,x,y\n0,0,0\n0.1,0,0\n0.05,0,0\n", "line 4"),
         ("time,a,y\n0,0,0\n", "no x column"),
     ] {
-        let input = d.join("bad.csv");
-        std::fs::write(&input, content).unwrap();
-        let res = bin()
-            .args(["--clearance", "0.25mm", "-o"])
-            .arg(&out)
-            .arg(&input)
-            .output()
-            .unwrap();
-        assert_eq!(res.status.code(), Some(1));
-        let err = String::from_utf8_lossy(&res.stderr);
+        let err = refused(&d, "0.25mm", content, &out);
         assert!(err.contains(want), "{want}: {err}");
-        assert!(!out.exists(), "a partial output was written");
     }
     // A clearance without its unit, read in metres: refused with a hint, nothing written.
-    let input = d.join("good.csv");
-    std::fs::write(&input, "time,x,y\n0,0,0\n0.1,0,0\n").unwrap();
-    let res = bin()
-        .args(["--clearance", "250", "-o"])
-        .arg(&out)
-        .arg(&input)
-        .output()
-        .unwrap();
-    assert_eq!(res.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&res.stderr);
+    let err = refused(&d, "250", "time,x,y\n0,0,0\n0.1,0,0\n", &out);
     assert!(err.contains("250 m") && err.contains("mm or µm"), "{err}");
-    assert!(!out.exists());
     let res = bin().arg("--clearance").output().unwrap();
     assert_eq!(res.status.code(), Some(2));
     let res = bin().arg("--help").output().unwrap();

@@ -5,7 +5,7 @@
 The points of studies/friction_unbalance.toml (all 320; every 8th in the quick mode, which on
 its 20 x 16 grid, unbalance varying fastest, keeps only two of the 16 unbalances and none of the
 full rub points, so the quick rates are not the study's), each resolved and scored as the study
-engine does (touchdown.study.spec.tasks, runners.metrics), run one after another in this
+engine does (touchdown.study.spec.tasks, runners.point_result), run one after another in this
 process, without Dask, first through `NativeRunner` (one long-lived `touchdown-cosim serve`
 process, the FMU pair reset between points) and then through `FmpyRunner` (the FMUs loaded into
 this process), on the same points. Each runner first runs the first point once, untimed (the
@@ -33,7 +33,7 @@ from pathlib import Path
 
 from ..paths import FMU_DIR, IDENTIFIER_FMU, MASTER, MASTER_BINARY, PLANT_FMU, ROOT
 from ..scoring import CLASS_NAMES
-from ..study.runners import FmpyRunner, NativeRunner, metrics
+from ..study.runners import FmpyRunner, NativeRunner, point_result
 from ..study.spec import RESULT_COLUMNS, load_study, tasks
 from ..study.table import fmt
 
@@ -59,14 +59,10 @@ def run_points(runner, todo: list[dict], child_pid: int | None) -> tuple[list[di
     child = (lambda: child_cpu_s(child_pid)) if child_pid else (lambda: 0.0)
     for t in todo:
         w0, c0, k0 = time.perf_counter(), time.process_time(), child()
-        row = {"point_id": t["point_id"], "point": t["point"]}
-        try:
-            row.update(metrics(runner.run_point(t["inputs"]), t["inputs"]["warmup"]))
-            row["status"] = "ok"
-        except Exception as e:  # noqa: BLE001 - recorded as the study engine records it
-            row["status"] = "error"
-            row["error"] = f"{type(e).__name__}: {e}"
-            runner.recover()
+        fields, usable = point_result(runner, t["inputs"])
+        if not usable:
+            raise RuntimeError(f"point {t['point']}: the runner could not recover after: {fields['error']}")
+        row = {"point_id": t["point_id"], "point": t["point"], **fields}
         w1, c1, k1 = time.perf_counter(), time.process_time(), child()
         rows.append(row)
         times.append({"wall_s": w1 - w0, "own_cpu_s": c1 - c0, "child_cpu_s": k1 - k0})

@@ -23,7 +23,7 @@ from pathlib import Path
 from distributed.diagnostics.plugin import WorkerPlugin
 
 from ..paths import FMU_DIR, IDENTIFIER_FMU, MASTER, MASTER_BINARY, PLANT_FMU
-from .runners import NativeRunner, metrics
+from .runners import NativeRunner, point_result
 from .spec import Study, tasks
 from .table import Table
 
@@ -95,23 +95,18 @@ def run_task(task: dict, plugin_name: str) -> dict:
     plugin = get_worker().plugins[plugin_name]
     row["worker"] = plugin.worker_name
     row["fmu_build"] = plugin.key
-    runner = None
     try:
         runner = plugin.runner()
-        series = runner.run_point(task["inputs"])
-        row.update(metrics(series, task["inputs"]["warmup"]))
-        row["status"] = "ok"
     except BaseException as e:  # noqa: BLE001 - the point is recorded, the study goes on
         if isinstance(e, KeyboardInterrupt):
             raise
-        detail = "; ".join(runner.messages()) if runner is not None else ""
         row["status"] = "error"
-        row["error"] = f"{type(e).__name__}: {e}" + (f" [{detail}]" if detail else "")
-        if runner is not None:
-            try:  # a runner that cannot recover is replaced by a new one on the next point
-                runner.recover()
-            except Exception:
-                plugin.drop()
+        row["error"] = f"{type(e).__name__}: {e}"
+    else:
+        fields, usable = point_result(runner, task["inputs"])
+        row.update(fields)
+        if not usable:  # replaced by a new runner on the next point
+            plugin.drop()
     row["sim_wall_time"] = time.perf_counter() - t0
     return row
 

@@ -189,3 +189,24 @@ class NativeRunner:
                     self.proc.kill()
                     self.proc.wait()
             self.proc = None
+
+
+def point_result(runner, inputs: dict) -> tuple[dict, bool]:
+    """One point through `runner`: its metrics with status 'ok', or status 'error' with the
+    error and the runner's messages, after which the runner is asked to recover. Gives the
+    row's fields and whether the runner can go on (False: its recovery failed too).
+    KeyboardInterrupt propagates."""
+    try:
+        series = runner.run_point(inputs)
+        return {**metrics(series, inputs["warmup"]), "status": "ok"}, True
+    except BaseException as e:  # noqa: BLE001 - the point is recorded, the study goes on
+        if isinstance(e, KeyboardInterrupt):
+            raise
+        detail = "; ".join(runner.messages())
+        fields = {"status": "error", "error": f"{type(e).__name__}: {e}" + (f" [{detail}]" if detail else "")}
+    try:
+        runner.recover()
+    except Exception:  # noqa: BLE001 - a runner that cannot recover is replaced
+        return fields, False
+    return fields, True
+

@@ -117,7 +117,7 @@
       <Real unit="1"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="envelope_share" valueReference="31" causality="output" variability="discrete" description="Share of the window's samples at the contact circle (radius ratio within the noise band of 1), 0 to 1">
       <Real unit="1"/></ScalarVariable>
-    <!-- 41 --><ScalarVariable name="runout_amplitude" valueReference="32" causality="output" variability="discrete" description="Amplitude of the forward line above the split frequency taken for sensor-target runout (1.5 to 10 % of the clearance) and allowed for in the cues; 0 when none">
+    <!-- 41 --><ScalarVariable name="runout_amplitude" valueReference="32" causality="output" variability="discrete" description="Radial amplitude of the sensors' own line above the split frequency (target runout turning with the rotor, or a symmetric 1x ripple of an out-of-round target), 0.5 to 10 % of the clearance, allowed for in the cues; 0 when none">
       <Real unit="m"/></ScalarVariable>
     <!-- 42 --><ScalarVariable name="bore_estimation" valueReference="116" causality="parameter" variability="fixed" description="Estimate the bore geometry (centre and radius of the contact circle) from the orbit and measure every cue against it; false measures against a circle of radius clearance centred on the sensor zero">
       <Boolean start="true"/></ScalarVariable>

@@ -31,7 +31,7 @@ mod snapshot;
 mod spectra;
 
 use blocks::Blocks;
-use classify::{Verdict, classify, paper_class};
+use classify::{Verdict, classify, fast_floor, paper_class};
 use cues::Cues;
 use debounce::Debounce;
 use geometry::{RESCAN_MOVE, learning_mode, texture, window_circle};
@@ -88,6 +88,9 @@ pub struct Decision {
     /// Amplitude of the forward line above the split frequency taken for sensor-target runout
     /// and allowed for in the texture, the shortfall and the envelope, m; 0 when none.
     pub runout: f64,
+    /// RMS amplitude of the fast motion over the bore radius, 1: what moves above the split
+    /// frequency besides the sensor line and the swing's harmonics (impacts, a whirl).
+    pub fast_motion: f64,
     /// The bore geometry the cues were measured against (sensors' frame, m).
     pub bore: BoreEstimate,
     /// False until the first window has filled and been analysed.
@@ -113,6 +116,7 @@ impl Default for Decision {
             confidence: 0.0,
             texture: 0.0,
             envelope_share: 0.0,
+            fast_motion: 0.0,
             runout: 0.0,
             bore: BoreEstimate::default(),
             ready: false,
@@ -438,11 +442,25 @@ impl Detector {
 
     /// Second half of an analysis: the stages of the module documentation in turn.
     fn finish_analysis(&mut self) {
-        let spec = self.engine.spectra.analyse(&self.settings);
-        let errors = SensorErrors::new(&spec, self.settings.clearance);
+        // Where the orbit sits from the bore centre (clearances): the radial direction of the
+        // sensor line and of the fast motion.
+        let (du, dv) = {
+            let st = &self.state;
+            let lc = self.settings.window_len as f64 * self.settings.clearance;
+            let (cu, cv) = st.bore.centre();
+            (st.sums.x / lc - cu, st.sums.y / lc - cv)
+        };
+        let spec = self.engine.spectra.analyse(&self.settings, du, dv);
+        let errors = SensorErrors::new(&spec, self.settings.clearance, du, dv);
         // Under heavy noise the texture cannot tell a rotor hopping at the bottom from one
         // swinging there; a coherent line (the swing, or a whirl) must then confirm contact.
-        let texture = self.update_geometry(errors, spec.coherent());
+        // A swing whose radius moves only slowly follows the wall, whatever its texture
+        // against a circle (the ellipse of unequal gains): flights move the radius fast.
+        let s = &self.settings;
+        let slow_swing = spec.x_line.significant
+            && spec.x_line.frequency < s.split_frequency
+            && spec.fast_motion <= 0.5 * fast_floor(s) * s.clearance;
+        let texture = self.update_geometry(errors, spec.coherent(), slow_swing);
         let s = &self.settings;
         let cues = Cues::measure(&self.state, s, &spec, errors, texture);
         let verdict = classify(&cues, s);
@@ -455,7 +473,7 @@ impl Detector {
     /// samples to the bore estimator and refits it, and brings the blocks' sums against the
     /// geometry up to date: the new blocks always, all of them when the geometry moved.
     /// Returns the texture, clearances.
-    fn update_geometry(&mut self, errors: SensorErrors, coherent: bool) -> f64 {
+    fn update_geometry(&mut self, errors: SensorErrors, coherent: bool, slow_swing: bool) -> f64 {
         let s = &self.settings;
         let st = &mut self.state;
         let inv_c = 1.0 / s.clearance;
@@ -473,7 +491,11 @@ impl Detector {
         );
         let mut remeasure_from = older;
         if s.bore_estimation {
-            let mode = learning_mode(fit.as_ref(), texture, &wm, errors, coherent, &st.bore, s);
+            let motion = geometry::Motion {
+                coherent,
+                slow_swing,
+            };
+            let mode = learning_mode(fit.as_ref(), texture, &wm, errors, motion, &st.bore, s);
             let mut changed = false;
             for b in st.blocks.iter().skip(older) {
                 changed |= st.bore.learn(
@@ -540,6 +562,7 @@ impl Detector {
         d.full_rub_score = verdict.full_rub_score;
         d.texture = cues.texture;
         d.envelope_share = cues.envelope_share;
+        d.fast_motion = cues.fast_motion;
         d.runout = errors.runout * c;
         d.bore = st.bore.estimate(c);
         let conf = verdict.confidence;

@@ -28,6 +28,13 @@ const WHIRL_TEXTURE_MAX_RATIO: f64 = 1.1;
 const TEXTURE_BOUNCE: f64 = 0.04;
 const TEXTURE_BOUNCE_NOISE: f64 = 0.15;
 
+/// Fast radial motion, in smallest line amplitudes (`min_line_amplitude`, 10⁻³ of the
+/// clearance by default), that a journal on the wall may have: its Hertz deflection under the
+/// weight is about 1 % of the clearance on the reference machine, and the unbalance and the
+/// support's own vibration change it by a fraction of that, of which up to about 0.1 % of the
+/// clearance lies above a few swing frequencies (the plant's pendulums stay below 0.0015).
+const FAST_OVER_LINE_AMPLITUDE: f64 = 2.0;
+
 /// The decision of one analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Verdict {
@@ -53,7 +60,7 @@ pub(super) fn classify(c: &Cues, s: &Settings) -> Verdict {
     // test).
     let score = full_rub_score(c, s);
     let short_d = shortfall_distance(c.shortfall, s);
-    let tex_d = texture_distance(c, s);
+    let tex_d = texture_distance(c, s).max(fast_distance(c, s));
     let verdict = |class, confidence, full_rub_score| Verdict {
         class,
         confidence,
@@ -137,6 +144,26 @@ fn texture_distance(c: &Cues, s: &Settings) -> f64 {
     } else {
         f64::NEG_INFINITY
     }
+}
+
+/// Signed distance of the fast radial motion beyond [`FAST_OVER_LINE_AMPLITUDE`] times the
+/// smallest line amplitude that counts (`min_line_amplitude`, over the clearance), scaled to
+/// the width of the radius margin: > 0 bouncing. A journal on the wall moves radially only by
+/// the change of its contact deflection with the load; what moves faster, a whirl ruled out,
+/// is the impacts' harmonics. −∞ with the bore estimator off.
+fn fast_distance(c: &Cues, s: &Settings) -> f64 {
+    if s.bore_estimation {
+        let floor = fast_floor(s);
+        (c.fast_motion - floor) * (RADIUS_MARGIN_WIDTH / floor)
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
+/// The fast radial motion a journal on the wall may have, clearances (see
+/// [`FAST_OVER_LINE_AMPLITUDE`]).
+pub(super) fn fast_floor(s: &Settings) -> f64 {
+    FAST_OVER_LINE_AMPLITUDE * s.min_line_amplitude / s.clearance
 }
 
 /// Confidence of a threshold decision taken at distance `d ≥ 0` from the threshold: 0.5 at

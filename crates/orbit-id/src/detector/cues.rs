@@ -40,6 +40,10 @@ pub(super) struct Cues {
     pub envelope_share: f64,
     /// Standard deviation of the noise per axis over `R`.
     pub noise: f64,
+    /// RMS amplitude of the fast motion (above the split frequency, besides the sensor line
+    /// and the swing's harmonics) over `R`: 0 for a journal on the wall, the impacts' harmonics
+    /// when it bounces, the whirl in a full rub.
+    pub fast_motion: f64,
 }
 
 impl Cues {
@@ -86,6 +90,7 @@ impl Cues {
             texture: texture / radius,
             envelope_share: w.at_envelope / n,
             noise: sb,
+            fast_motion: spec.fast_motion / (c * radius),
         }
     }
 }

@@ -20,6 +20,10 @@ const LONG_ARC_RESULTANT: f64 = 0.5;
 /// Largest texture of a contact window that covers most of the circle (an ellipse of axes
 /// within ±10 % of each other leaves about 0.07).
 const LONG_ARC_TEXTURE: f64 = 0.1;
+/// Largest texture of a window in contact on a curve a circle does not fit (the ellipse of
+/// unequal gains, ±10 %, over a swing of up to ±60° leaves about 0.03), taken when the swing's
+/// radius moves only slowly.
+const SLOW_SWING_TEXTURE: f64 = 0.05;
 /// Moves of the geometry (clearances) beyond which every block's geometry sums are recomputed.
 pub(super) const RESCAN_MOVE: f64 = 0.002;
 
@@ -79,17 +83,27 @@ pub(super) fn texture(
     }
 }
 
+/// What the spectrum says about the motion, for the learning mode.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Motion {
+    /// A coherent line stands out (the swing or a whirl).
+    pub coherent: bool,
+    /// The swing stands out and the radius moves only slowly (no fast radial motion).
+    pub slow_swing: bool,
+}
+
 /// How the new samples of this analysis may teach the bore estimator. A window at a plausible
 /// wall whose texture is smooth (at most [`CONTACT_TEXTURE`] clearances, or
 /// [`LONG_ARC_TEXTURE`] when it covers most of the circle, plus allowances for the noise and
 /// the runout) is in permanent contact — under heavy noise only if a `coherent` spectral line
-/// confirms it; else, at low noise, its envelope counts; else nothing.
+/// confirms it; so is a window at low noise whose swing moves the radius only slowly, up to
+/// [`SLOW_SWING_TEXTURE`]; else, at low noise, its envelope counts; else nothing.
 pub(super) fn learning_mode(
     fit: Option<&CircleFit>,
     texture: f64,
     wm: &Moments,
     errors: SensorErrors,
-    coherent: bool,
+    motion: Motion,
     bore: &BoreState,
     s: &Settings,
 ) -> Update {
@@ -115,7 +129,8 @@ pub(super) fn learning_mode(
     };
     // The runout correction of the texture (a²/2) is not exact: what it leaves is allowed for.
     let smooth = texture <= limit + CONTACT_TEXTURE_NOISE * sn + CONTACT_TEXTURE_RUNOUT * runout;
-    if smooth && (sn <= TEXTURE_RELIABLE_NOISE || coherent) {
+    let slow = motion.slow_swing && sn <= TEXTURE_RELIABLE_NOISE && texture <= SLOW_SWING_TEXTURE;
+    if (smooth && (sn <= TEXTURE_RELIABLE_NOISE || motion.coherent)) || slow {
         Update::Contact
     } else if smooth {
         Update::None

@@ -6,6 +6,7 @@
 //! The FFT, its scratch and both power spectra live in buffers allocated once from the
 //! settings; nothing here allocates.
 
+use core::f64::consts::PI;
 use std::sync::Arc;
 
 use rustfft::num_complex::Complex64;
@@ -21,13 +22,35 @@ const DIRECTIONAL: f64 = 1.0 / 3.0;
 /// share of that neighbourhood's forward excess power its main lobe (±2 bins) must hold.
 const RUNOUT_SPREAD_BINS: usize = 10;
 const RUNOUT_CONCENTRATION: f64 = 0.7;
+/// Harmonics of the swing (of the dominant line of `x` below the split) that are neither a
+/// sensor line nor fast motion: `e^{iφ(t)}` of a swing `φ₀ sin ω_p t` has its h-th harmonic at
+/// `J_h(φ₀)`, 0.12 at h = 2 and 0.02 at h = 3 for the widest swing that stays in contact
+/// (±60°), and a swing that wide is anharmonic enough to put a few 10⁻³ of the clearance into
+/// h = 4 and 5; from h = 7 on they fall below 10⁻⁴.
+const SWING_HARMONICS: usize = 6;
+/// Allowance on the Bessel bound of a swing's harmonics for the distortion of a wide swing.
+const SWING_ANHARMONIC: f64 = 10.0;
+/// Directionality `|P₊ − P₋|/(P₊ + P₋)` above which a line at a harmonic of the swing is
+/// still a candidate for the sensor line (a turning runout vector, one-sided).
+const RUNOUT_ONE_SIDED: f64 = 0.8;
+/// Noise per axis (clearances) above which a symmetric sensor line no longer counts, only a
+/// one-sided one (about 31 dB on the definition of docs/validation.md).
+const SYMMETRIC_LINE_MAX_NOISE: f64 = 0.02;
+/// Lowest frequency of the fast-motion band, in swing frequencies.
+const FAST_BAND_OVER_SWING: f64 = 3.5;
+/// Power of a sensor line's peak bin over the mean power per bin of the bins above its lobe:
+/// a tone, not a local maximum of broadband motion or noise (the largest of a thousand
+/// exponential noise bins reaches about 7 times their mean).
+const RUNOUT_PEAK_OVER_NEIGHBOURS: f64 = 20.0;
+/// Largest share of a sensor line's power its harmonics (2f, 3f) may hold.
+const RUNOUT_HARMONICS: f64 = 0.01;
 /// Largest forward line taken for runout, clearances (the sensor targets' runout is 1–5 %).
 const RUNOUT_MAX: f64 = 0.1;
 /// Smallest forward line taken for runout, clearances. Below it the line changes the cues
 /// by less than their margins, and it is as likely the journal's own synchronous motion
 /// between impacts (the unbalance response of a chattering rotor, `e/c` ≈ 1 %), which the
 /// envelope must not widen over.
-const RUNOUT_MIN: f64 = 0.015;
+const RUNOUT_MIN: f64 = 0.005;
 
 /// The dominant line of the spectrum of `x` (outside the DC main lobe, below Nyquist).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,9 +93,46 @@ pub(super) struct SpectralCues {
     pub noise_variance: f64,
     pub x_line: XLine,
     pub z_line: ZLine,
-    /// Amplitude of a sharp forward line above `split_frequency` beyond its mirror, m (0 when
-    /// none): the candidate for the sensor targets' runout (see [`SensorErrors`]).
-    pub runout: f64,
+    /// RMS amplitude of the motion above `split_frequency` other than the sensor line and the
+    /// swing's low harmonics, noise removed, m (see [`Spectra::fast_motion`]).
+    pub fast_motion: f64,
+    /// The sharp single tone above `split_frequency` that may be the sensors' own line
+    /// (runout or an out-of-round target, see [`SensorErrors`]); None when none passes.
+    pub sensor_line: Option<SensorLine>,
+}
+
+/// A sharp single tone of the full spectrum at `±f`: its forward and backward amplitudes and
+/// the product of its two peak bins, which carries their relative phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct SensorLine {
+    /// Amplitudes of the components `P·e^{iωt}` and `M·e^{−iωt}`, m.
+    pub forward: f64,
+    pub backward: f64,
+    /// `Z_k·Z_{N−k}` at the peak bin: its phase is that of `P·M`, whatever the time origin
+    /// and the bin offset (the window's phase factors at `±δ` cancel).
+    pub cross: Complex64,
+}
+
+impl SensorLine {
+    /// Amplitude of the tone's radial component along the direction `(du, dv)` (any length):
+    /// with `P`, `M` turned into that frame, the radial displacement is
+    /// `Re((P + M̄)·e^{iωt})`, of amplitude `|P + M̄|`, so
+    /// `a_r² = A₊² + A₋² + 2A₊A₋·cos θ`, `θ` the phase of `P·M·e^{−2iψ}`. A turning runout
+    /// vector (`A₋ = 0`) gives `A₊`; a radial ripple `(1 + a cos ωt)·e^{iψ}` gives
+    /// `A₊ + A₋ = a`; a tangential rocking gives `|A₊ − A₋| ≈ 0`. With no direction (an orbit
+    /// centred on the bore) the larger bound `A₊ + A₋`.
+    pub fn radial_amplitude(&self, du: f64, dv: f64) -> f64 {
+        let (a, b) = (self.forward, self.backward);
+        let q = du * du + dv * dv;
+        let norm = self.cross.norm();
+        if q <= 0.0 || norm <= 0.0 {
+            return a + b;
+        }
+        // e^{−2iψ} = conj(d)²/|d|².
+        let turn = Complex64::new(du * du - dv * dv, -2.0 * du * dv) / q;
+        let cos = (self.cross * turn).re / norm;
+        (a * a + b * b + 2.0 * a * b * cos).max(0.0).sqrt()
+    }
 }
 
 impl SpectralCues {
@@ -88,16 +148,32 @@ impl SpectralCues {
 pub(super) struct SensorErrors {
     /// Standard deviation of the white noise per axis.
     pub noise: f64,
-    /// Amplitude of the runout line, 0 unless the spectrum's candidate is within
+    /// Radial amplitude of the sensor line, 0 unless the spectrum's candidate is within
     /// `[RUNOUT_MIN, RUNOUT_MAX]` (a larger line is the orbit, not runout).
     pub runout: f64,
 }
 
 impl SensorErrors {
-    pub fn new(spec: &SpectralCues, clearance: f64) -> SensorErrors {
+    /// The sensor errors of a window whose orbit centre lies at `(du, dv)` from the bore
+    /// centre (clearances): the sensor line counts by its radial amplitude there.
+    ///
+    /// Under noise above [`SYMMETRIC_LINE_MAX_NOISE`] only the one-sided part of the line
+    /// counts (a turning runout vector): a symmetric pair can then as well be the fundamental
+    /// of a rotor hopping once a revolution whose harmonics the noise hides, and a symmetric
+    /// ripple of a few per cent changes the cues by less than their noise allowances.
+    pub fn new(spec: &SpectralCues, clearance: f64, du: f64, dv: f64) -> SensorErrors {
+        let noise = spec.noise_variance.sqrt() / clearance;
         SensorErrors {
-            noise: spec.noise_variance.sqrt() / clearance,
-            runout: Some(spec.runout / clearance)
+            noise,
+            runout: spec
+                .sensor_line
+                .map(|l| {
+                    if noise > SYMMETRIC_LINE_MAX_NOISE {
+                        (l.forward - l.backward).abs() / clearance
+                    } else {
+                        l.radial_amplitude(du, dv) / clearance
+                    }
+                })
                 .filter(|a| (RUNOUT_MIN..=RUNOUT_MAX).contains(a))
                 .unwrap_or(0.0),
         }
@@ -170,7 +246,9 @@ impl Spectra {
     }
 
     /// The spectral cues of the transformed window.
-    pub fn analyse(&mut self, s: &Settings) -> SpectralCues {
+    /// The spectral cues of the transformed window, whose orbit centre lies at `(du, dv)` from
+    /// the bore centre (clearances; the radial direction of the fast motion).
+    pub fn analyse(&mut self, s: &Settings, du: f64, dv: f64) -> SpectralCues {
         let l = s.window_len;
         let n = self.buf.len();
         // Bins inside the main lobe of DC (±2 resolution cells of the window) are not used.
@@ -178,11 +256,24 @@ impl Spectra {
         let (kx, kz) = self.power_spectra(kmin);
         let floor_z = noise_floor(&self.pz[kmin..=n - kmin]);
         let df = s.sample_rate / n as f64;
+        let x_line = self.x_line(kx, floor_z, df, s);
+        // x = c sin(φ₀ sin ω_p t) has its fundamental at 2c·J₁(φ₀) ≈ c·φ₀.
+        let swing = (x_line.frequency < s.split_frequency).then(|| Swing {
+            frequency: x_line.frequency,
+            angle: (2.0 * self.px[kx].sqrt() / self.taper_sum / s.clearance).min(PI / 2.0),
+        });
+        let grid = Grid {
+            kmin,
+            df,
+            floor: floor_z,
+        };
+        let line = self.sensor_line(grid, swing, s);
         SpectralCues {
             noise_variance: floor_z / (2.0 * self.taper_sq_sum),
-            x_line: self.x_line(kx, floor_z, df, s),
+            x_line,
             z_line: self.z_line(kz, floor_z, df, s),
-            runout: self.runout_line(kmin, floor_z, df, s),
+            sensor_line: line.map(|l| l.0),
+            fast_motion: self.fast_motion(grid, swing, line.map(|l| l.1), (du, dv), s),
         }
     }
 
@@ -267,42 +358,218 @@ impl Spectra {
         }
     }
 
-    /// Runout: a small forward line above the split frequency (the sensor target's runout
-    /// turns with the rotor: a circle at +Ω in the full spectrum, nothing at −Ω). Its power is
-    /// what the forward bins hold beyond their mirrors; returns its amplitude, m, or 0 when
-    /// no sharp line stands out.
-    fn runout_line(&self, kmin: usize, floor_z: f64, df: f64, s: &Settings) -> f64 {
+    /// Fast radial motion: the RMS amplitude, m, of the radial projection of the orbit (along
+    /// `(du, dv)`, the direction of the orbit centre from the bore centre) above a few swing
+    /// frequencies, besides the sensor line (`line`: its peak bin and half-width) and the
+    /// swing's harmonics, less the noise floor and three standard deviations of its sum. A
+    /// journal on the wall moves radially only by its contact deflection and what the sensors
+    /// add, and its rocking along the wall is tangential; flights move it radially, and the
+    /// kinks of their impacts put power into every harmonic of the revolution.
+    fn fast_motion(
+        &self,
+        grid: Grid,
+        swing: Option<Swing>,
+        line: Option<(usize, usize)>,
+        (du, dv): (f64, f64),
+        s: &Settings,
+    ) -> f64 {
+        let Grid {
+            kmin,
+            df,
+            floor: floor_z,
+        } = grid;
+        let pz = &self.pz;
+        let n = pz.len();
+        let half = n / 2;
+        // The swing's own line leaks through the taper's side lobes: the band starts six
+        // resolution cells (two pendulum frequencies, for a window of three periods) above it.
+        let fp = swing.map_or(s.pendulum_frequency, |w| {
+            w.frequency.max(s.pendulum_frequency)
+        });
+        let start = ((FAST_BAND_OVER_SWING * fp / df).ceil() as usize).clamp(kmin + 1, half - 1);
+        let floor = 0.5 * s.min_line_amplitude / s.clearance;
+        let q = du.hypot(dv);
+        let turn = if q > 0.0 {
+            Complex64::new(du / q, -dv / q)
+        } else {
+            Complex64::new(1.0, 0.0)
+        };
+        let highest = swing.map_or(0, |w| w.highest_harmonic(floor));
+        let swing_harmonic = |k: usize| swing.is_some_and(|w| w.at_harmonic(k, df, highest));
+        // The strongest fast line: the journal rocking along the wall at 1× under its
+        // unbalance, whose radial projection the swing modulates into sidebands at ±f_p, ±2f_p
+        // (or a sensor line, or the fundamental of the impacts). Its neighbourhood is left out;
+        // the impacts show in the harmonics beyond it.
+        let side = ((fp / df).ceil() as usize).max(1) + 2;
+        let peak = (start..half)
+            .filter(|&k| !swing_harmonic(k))
+            .max_by(|&a, &b| (pz[a] + pz[n - a]).total_cmp(&(pz[b] + pz[n - b])));
+        let (mut sum, mut bins) = (0.0, 0usize);
+        for k in start..half {
+            if line.is_some_and(|(kr, side)| k.abs_diff(kr) <= 2 * side)
+                || peak.is_some_and(|kp| k.abs_diff(kp) <= 2 * side)
+                || swing_harmonic(k)
+            {
+                continue;
+            }
+            // The radial projection `Re(z·e^{−iψ})` has the spectrum
+            // `R_k = (Z_k e^{−iψ} + conj(Z_{N−k} e^{−iψ}))/2`, as `x` has for ψ = 0; its two
+            // sides hold `2|R_k|²`, of which white noise puts `2σ²Σw²`, the floor of `|Z_k|²`.
+            let p = self.buf[k] * turn;
+            let m = self.buf[n - k] * turn;
+            sum += 0.5 * (p + m.conj()).norm_sqr();
+            bins += 1;
+        }
+        let excess = sum - floor_z * (bins as f64 + 3.0 * (bins as f64).sqrt());
+        (excess.max(0.0) / (n as f64 * self.taper_sq_sum)).sqrt()
+    }
+
+    /// The sensor line: a small sharp line above the split frequency that the sensors, not
+    /// the journal, put into the orbit. The sensor target's runout turns with the rotor (a
+    /// line at +Ω in the full spectrum, nothing at −Ω); an out-of-round target moves the
+    /// measured point along the radius, a symmetric 1× ripple `(1 + a cos Ωt)·e^{iφ}` that puts
+    /// `a/2` at +Ω and at −Ω. Either way the radius carries a line of amplitude `a`, the sum of
+    /// the amplitudes at ±f, while a rocking of the contact point along the wall at 1× puts
+    /// the same pair with the opposite relative phase and no radial amplitude (see
+    /// [`SensorLine::radial_amplitude`]). Returns the line, or None when none passes the
+    /// tests: sharp (its lobes, widened by the swing's sidebands, hold most of the power of
+    /// their neighbourhood) and without a ladder of harmonics (an impact every revolution is
+    /// periodic too, but its kinks put power into 2f and 3f; a sensor line is a single tone).
+    ///
+    /// A wide swing has harmonics of its own above the split (`x = c sin(φ₀ sin ω_p t)`):
+    /// planar lines at the swing's harmonics that could be as large as a sensor line (see
+    /// [`Swing::highest_harmonic`]) are not candidates, and the line must stand out of the bins above
+    /// it (below it lie the swing and its harmonics).
+    fn sensor_line(
+        &self,
+        grid: Grid,
+        swing: Option<Swing>,
+        s: &Settings,
+    ) -> Option<(SensorLine, (usize, usize))> {
+        let Grid {
+            kmin,
+            df,
+            floor: floor_z,
+        } = grid;
         let pz = &self.pz;
         let n = pz.len();
         let half = n / 2;
         let ksplit = ((s.split_frequency / df).ceil() as usize).clamp(kmin + 1, half - 1);
+        // The pendulum swing modulates the direction of a radial ripple: sidebands at ±f_p.
+        let side = ((s.pendulum_frequency / df).ceil() as usize).max(1) + 2;
+        let wide_bins = side + RUNOUT_SPREAD_BINS;
         let (mut kr, mut br) = (0, 0.0);
+        // A swing's harmonic is planar: a line at its frequency that is nearly all forward is
+        // the runout vector, not the swing.
+        let highest = swing.map_or(0, |w| w.highest_harmonic(0.5 * RUNOUT_MIN));
+        let swing_harmonic = |k: usize| {
+            swing.is_some_and(|w| w.at_harmonic(k, df, highest))
+                && (pz[k] - pz[n - k]).abs() <= RUNOUT_ONE_SIDED * (pz[k] + pz[n - k])
+        };
         for k in ksplit..half {
-            let excess = pz[k] - pz[n - k];
-            if excess > br {
-                br = excess;
+            let p = pz[k] + pz[n - k];
+            if p > br && !swing_harmonic(k) {
+                br = p;
                 kr = k;
             }
         }
-        if !(kr > RUNOUT_SPREAD_BINS
-            && kr + RUNOUT_SPREAD_BINS < half
-            && pz[kr] > s.peak_threshold * floor_z)
+        if !(kr > side + kmin
+            && kr + wide_bins < half
+            && pz[kr].max(pz[n - kr]) > s.peak_threshold * floor_z)
         {
-            return 0.0;
+            return None;
         }
-        // Amplitude from the power of the main lobe (±2 bins) beyond its mirror: a line
-        // a·e^{iωt} puts N·a²·Σw² into the spectrum (Parseval), nearly all in its main lobe.
-        let excess =
-            |lo: usize, hi: usize| (lo..=hi).map(|j| pz[j] - pz[n - j]).sum::<f64>().max(0.0);
-        let lobe = excess(kr - 2, kr + 2);
-        let wide = excess(kr - RUNOUT_SPREAD_BINS, kr + RUNOUT_SPREAD_BINS);
-        // A runout line is sharp (a rotating vector of constant amplitude); the forward share
-        // of a bouncing rotor's motion is spread over many bins.
-        if lobe >= RUNOUT_CONCENTRATION * wide {
-            (lobe / (n as f64 * self.taper_sq_sum)).sqrt()
-        } else {
-            0.0
+        // Power of the bins `lo..=hi` on each side, less the noise floor.
+        let power = |lo: usize, hi: usize| {
+            let (mut fwd, mut bwd) = (0.0, 0.0);
+            for j in lo..=hi.min(half - 1) {
+                fwd += pz[j] - floor_z;
+                bwd += pz[n - j] - floor_z;
+            }
+            (fwd.max(0.0), bwd.max(0.0))
+        };
+        // A tone stands out of the bins above it, noise included (broadband motion under
+        // noise has local maxima too).
+        let above = (kr + side + 1..=kr + wide_bins)
+            .map(|j| pz[j] + pz[n - j])
+            .sum::<f64>()
+            / (2 * RUNOUT_SPREAD_BINS) as f64;
+        if pz[kr].max(pz[n - kr]) < RUNOUT_PEAK_OVER_NEIGHBOURS * above {
+            return None;
         }
+        let (fwd, bwd) = power(kr - side, kr + side);
+        let (af, ab) = power(kr + side + 1, kr + wide_bins);
+        // The bins above the lobe stand for both sides of it.
+        if fwd + bwd < RUNOUT_CONCENTRATION * (fwd + bwd + 2.0 * (af + ab)) {
+            return None;
+        }
+        // Harmonics: the lobes at 2f and 3f against the line's.
+        let ladder = [2, 3]
+            .iter()
+            .filter(|&&h| h * kr + side < half)
+            .map(|&h| {
+                let (a, b) = power(h * kr - side, h * kr + side);
+                a + b
+            })
+            .fold(0.0, f64::max);
+        // The lobes' sum of noise scatters by the floor times the root of their bin count.
+        let ladder_noise = 3.0 * floor_z * ((2 * (2 * side + 1)) as f64).sqrt();
+        if ladder > RUNOUT_HARMONICS * (fwd + bwd) + ladder_noise {
+            return None;
+        }
+        // A line a·e^{iωt} puts N·a²·Σw² into the spectrum (Parseval).
+        let scale = n as f64 * self.taper_sq_sum;
+        Some((
+            SensorLine {
+                forward: (fwd / scale).sqrt(),
+                backward: (bwd / scale).sqrt(),
+                cross: self.buf[kr] * self.buf[n - kr],
+            },
+            (kr, side),
+        ))
+    }
+}
+
+/// The spectrum's grid: the first bin outside the DC main lobe, the bin width (Hz) and the
+/// noise floor of `|Z_k|²`.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    kmin: usize,
+    df: f64,
+    floor: f64,
+}
+
+/// The swing as the spectrum of `x` shows it: its frequency (Hz) and its angular amplitude
+/// (rad), from the dominant line of `x` when that lies below the split frequency.
+#[derive(Debug, Clone, Copy)]
+struct Swing {
+    frequency: f64,
+    angle: f64,
+}
+
+impl Swing {
+    /// The highest harmonic of the swing that may be as large as `amplitude` (clearances),
+    /// up to [`SWING_HARMONICS`]; below 2 when none. The h-th harmonic of
+    /// `e^{iφ₀ sin ω_p t}` is `J_h(φ₀) ≤ (φ₀/2)^h/h!`; [`SWING_ANHARMONIC`] times that bound
+    /// allows for a wide swing's own distortion.
+    fn highest_harmonic(&self, amplitude: f64) -> usize {
+        let mut bound = SWING_ANHARMONIC;
+        let mut highest = 0;
+        for h in 1..=SWING_HARMONICS {
+            bound *= 0.5 * self.angle / h as f64;
+            if bound < amplitude {
+                break;
+            }
+            highest = h;
+        }
+        highest
+    }
+
+    /// Whether bin `k` (of width `df` Hz) lies at a harmonic `2..=highest` of the swing.
+    fn at_harmonic(&self, k: usize, df: f64, highest: usize) -> bool {
+        let f = k as f64 * df;
+        let h = (f / self.frequency).round();
+        h >= 2.0 && h <= highest as f64 && (f - h * self.frequency).abs() <= 2.5 * df
     }
 }
 

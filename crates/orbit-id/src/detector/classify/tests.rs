@@ -23,6 +23,7 @@ fn pendulum() -> Cues {
         texture: 0.01,
         envelope_share: 0.9,
         noise: 0.0,
+        fast_motion: 0.0,
     }
 }
 
@@ -333,4 +334,34 @@ fn the_paper_class_reads_the_plain_mean_radius_and_the_peak_of_x_whatever_its_te
         ..whirl()
     };
     assert_eq!(paper_class(&c, &s), OrbitClass::RubBouncing);
+}
+
+#[test]
+fn fast_radial_motion_beyond_the_sensor_resolution_is_bouncing_unless_it_whirls() {
+    let s = settings();
+    let floor = FAST_OVER_LINE_AMPLITUDE * s.min_line_amplitude / s.clearance;
+    let just_below = Cues {
+        fast_motion: 0.9 * floor,
+        ..pendulum()
+    };
+    assert_eq!(classify(&just_below, &s).class, OrbitClass::Pendulum);
+    let above = Cues {
+        fast_motion: 2.0 * floor,
+        ..pendulum()
+    };
+    let v = classify(&above, &s);
+    assert_eq!(v.class, OrbitClass::RubBouncing);
+    assert!(v.confidence > 0.5, "{v:?}");
+    // A whirl moves fast by itself: the vote of the contact cues comes first.
+    let whirling = Cues {
+        fast_motion: 10.0 * floor,
+        ..whirl()
+    };
+    assert_eq!(classify(&whirling, &s).class, OrbitClass::FullRub);
+    // With the estimator off the rule is the one before it: mean radius and shortfall.
+    let off = Settings {
+        bore_estimation: false,
+        ..settings()
+    };
+    assert_eq!(classify(&above, &off).class, OrbitClass::Pendulum);
 }

@@ -1,0 +1,187 @@
+//! `corpus-eval`: scores the identifier on a freshly drawn orbit corpus and writes the corpus
+//! section of the validation (markdown), with a table per generator family.
+//!
+//! ```sh
+//! cargo run --release -p corpus-eval -- [--records N] [--seed S] [--markdown FILE] [--quick]
+//! ```
+//!
+//! `--seed` picks the corpus (default: drawn from the clock, printed, so that a run can be
+//! repeated); `--records` records per family (default 24); `--quick` only the perfect
+//! installation and the installations at their maxima noise-free.
+
+use std::fmt::Write as _;
+use std::time::{Instant, SystemTime, UNIX_EPOCH};
+
+use corpus_eval::{Condition, RecordScore, Rule, Tally, conditions, score_all, total};
+use orbit_class::OrbitClass;
+use orbit_corpus::{Family, Record};
+
+const NOISE: [Option<f64>; 3] = [None, Some(20.0), Some(10.0)];
+const CLASSES: [OrbitClass; 4] = [
+    OrbitClass::NoTouchdown,
+    OrbitClass::RubBouncing,
+    OrbitClass::Pendulum,
+    OrbitClass::FullRub,
+];
+
+struct Args {
+    records: usize,
+    seed: u64,
+    markdown: Option<String>,
+    quick: bool,
+    families: Vec<Family>,
+}
+
+fn parse() -> Result<Args, String> {
+    let mut a = Args {
+        records: 24,
+        seed: SystemTime::now()
+            .duration_since(UNIX_EPOCH)
+            .map(|d| d.as_secs())
+            .unwrap_or(1),
+        markdown: None,
+        quick: false,
+        families: Family::ALL.to_vec(),
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(k) = it.next() {
+        let mut val = || it.next().ok_or(format!("{k} needs a value"));
+        match k.as_str() {
+            "--records" => a.records = val()?.parse().map_err(|e| format!("--records: {e}"))?,
+            "--seed" => a.seed = val()?.parse().map_err(|e| format!("--seed: {e}"))?,
+            "--markdown" => a.markdown = Some(val()?),
+            "--quick" => a.quick = true,
+            "--family" => {
+                let v = val()?;
+                let f = Family::ALL
+                    .into_iter()
+                    .find(|f| f.name() == v)
+                    .ok_or(format!("--family: no family {v}"))?;
+                a.families = vec![f];
+            }
+            _ => return Err(format!("unknown argument {k}")),
+        }
+    }
+    Ok(a)
+}
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or("—".into(), |a| format!("{:.1}", 100.0 * a))
+}
+
+fn main() {
+    let args = match parse() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("corpus-eval: {e}");
+            std::process::exit(2);
+        }
+    };
+    let noise: &[Option<f64>] = if args.quick { &NOISE[..1] } else { &NOISE };
+    let conds = conditions(noise);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut md = String::new();
+    let t0 = Instant::now();
+    for &family in &args.families {
+        let records: Vec<Record> = orbit_corpus::corpus(family, args.seed, args.records);
+        let scores = score_all(&records, &conds, &Rule::ALL, threads);
+        eprintln!(
+            "{}: {} records × {} conditions in {:.1} s",
+            family.name(),
+            records.len(),
+            conds.len(),
+            t0.elapsed().as_secs_f64()
+        );
+        family_section(&mut md, family, &records, &conds, &scores);
+    }
+    print!("{md}");
+    if let Some(path) = args.markdown {
+        let head = format!(
+            "Corpus seed {}, {} records per family; regenerate with \
+             `cargo run --release -p corpus-eval -- --seed {} --records {} --markdown {path}`.\n\n",
+            args.seed, args.records, args.seed, args.records
+        );
+        std::fs::write(&path, head + &md).unwrap_or_else(|e| panic!("writing {path}: {e}"));
+    }
+}
+
+fn family_section(
+    md: &mut String,
+    family: Family,
+    records: &[Record],
+    conds: &[Condition],
+    scores: &[Vec<RecordScore>],
+) {
+    let _ = writeln!(md, "### {}\n", family.name());
+    let present: Vec<OrbitClass> = CLASSES
+        .into_iter()
+        .filter(|&c| records.iter().any(|r| r.truth.contains(&c)))
+        .collect();
+    let _ = write!(md, "| installation | noise |");
+    for c in &present {
+        let _ = write!(md, " {} |", c.name());
+    }
+    let _ = writeln!(md, " all | estimator off | paper |");
+    let _ = write!(md, "| --- | --- |");
+    for _ in &present {
+        let _ = write!(md, " ---: |");
+    }
+    let _ = writeln!(md, " ---: | ---: | ---: |");
+    for (cond, sc) in conds.iter().zip(scores) {
+        let t = total(sc, Rule::Identifier);
+        let _ = write!(md, "| {} | {} |", cond.installation_name, cond.noise_name());
+        for &c in &present {
+            let _ = write!(md, " {} |", pct(t.class_accuracy(c)));
+        }
+        let _ = writeln!(
+            md,
+            " {} | {} | {} |",
+            pct(t.accuracy()),
+            pct(total(sc, Rule::EstimatorOff).accuracy()),
+            pct(total(sc, Rule::Paper).accuracy())
+        );
+    }
+    worst(md, conds, scores);
+}
+
+/// The worst 5 % of (record, condition) pairs by the identifier's accuracy, at least three.
+fn worst(md: &mut String, conds: &[Condition], scores: &[Vec<RecordScore>]) {
+    let mut all: Vec<(f64, &Condition, &RecordScore)> = Vec::new();
+    for (cond, sc) in conds.iter().zip(scores) {
+        for s in sc {
+            let t: Tally = s
+                .rule(Rule::Identifier)
+                .map(|r| r.tally)
+                .unwrap_or_default();
+            if let Some(a) = t.accuracy() {
+                all.push((a, cond, s));
+            }
+        }
+    }
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let n = (all.len() / 20).max(3).min(all.len());
+    let _ = writeln!(md, "\nWorst records:\n");
+    let _ = writeln!(
+        md,
+        "| accuracy | kind | seed | installation | noise | parameters |"
+    );
+    let _ = writeln!(md, "| ---: | --- | --- | --- | --- | --- |");
+    for (a, cond, s) in all.iter().take(n) {
+        let p: Vec<String> = s
+            .params
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.4}"))
+            .collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            pct(Some(*a)),
+            s.kind,
+            s.seed,
+            cond.installation_name,
+            cond.noise_name(),
+            p.join(", ")
+        );
+    }
+    let _ = writeln!(md);
+}

@@ -37,10 +37,14 @@
 //!    again. Every cue below is measured against that geometry: radii about the estimated
 //!    centre, over the local radius; with `bore_estimation` off, against a circle of radius
 //!    `clearance` about the sensor zero.
-//! 5. Runout: the strongest forward line of `Z` above `split_frequency` beyond its mirror
-//!    (the sensor target's runout turns with the rotor) of 1.5–10 % of the clearance is taken
-//!    as runout `a`; its share is taken out of the texture (`a²/2`) and of the shortfall
-//!    (`a/π`).
+//! 5. The sensors' own line: the strongest sharp single tone of `Z` above `split_frequency`
+//!    (no ladder of harmonics, not a harmonic of the swing) whose radial amplitude — from its
+//!    two sides and their relative phase, so that a turning runout vector and the symmetric
+//!    1× ripple of an out-of-round target count and a rocking along the wall does not — is
+//!    0.5–10 % of the clearance is taken as runout `a`; its share is taken out of the texture
+//!    (`a²/2`) and of the shortfall (`a/π`). The same FFT gives the *fast radial motion*: the
+//!    RMS of the radial projection of the orbit above a few swing frequencies, besides that
+//!    line, the strongest fast line and the swing's harmonics, noise removed.
 //! 6. Cues: the noise-corrected mean radius ratio `ρ` (Rice bias `E[r] ≈ s + σ²/2s`
 //!    inverted); the dominant line of `x` and the dominant line of `Z` (either sign), each
 //!    kept only if its power exceeds `peak_threshold` times the floor and its amplitude
@@ -59,7 +63,9 @@
 //! vote for a whirl) shortfall above `shortfall_ratio` or texture above `0.04 + 0.15·σ̂/R` →
 //! combined rub and bouncing (1) — the shortfall catches bouncing on a soft support, where
 //! impacts push `r` above `c` and keep the mean near `c`, the texture catches flights whatever
-//! the ruler (it needs no geometry); otherwise the rotor is in permanent contact and step 2
+//! the ruler (it needs no geometry), and fast radial motion above twice `min_line_amplitude`
+//! catches the impacts of chatter at the bottom whose shallow flights the bore estimate would
+//! absorb; otherwise the rotor is in permanent contact and step 2
 //! separates pendulum (2) from full rub (3) by a vote of up to four cues, each in [−1, 1]
 //! (positive: full rub), averaged with equal weights:
 //!
@@ -117,8 +123,10 @@
 //! # Known limits
 //!
 //! * See also [`bore`]: under heavy noise (10 dB) the estimator cannot tell shallow hops at the
-//!   bottom from a pendulum on a slightly smaller bore; runout as large as a chattering rotor's
-//!   flights hides them.
+//!   bottom from a pendulum on a slightly smaller bore.
+//! * Chatter whose flights are under about 1 % of the clearance (high spin speed, where the
+//!   forced motion is that small) moves the radius nearly sinusoidally: its impacts' harmonics
+//!   stay below the fast-motion allowance and it is taken for a pendulum with a sensor line.
 //! * Bouncing hidden by a soft support (mean radius ≥ `contact_ratio`) is caught only through
 //!   the shortfall; its noise correction `σ̂/√(2π)` is 0.09 c at SNR 10 dB, so flights that
 //!   average less than that (shallow, short hops) are then taken as permanent contact.

@@ -228,6 +228,28 @@ def compute_cost():
     return md
 
 
+def corpus_section():
+    """The 'Orbit corpus' section: docs/validation/corpus.md, which `corpus-eval` writes from
+    orbits that no single model produced (crates/orbit-corpus), included as it stands."""
+    corpus = ROOT / "docs" / "validation" / "corpus.md"
+    md = ["## Orbit corpus", ""]
+    if corpus.exists():
+        md.append("The identifier on orbits from generators other than RotorTdb — kinematic orbits, an "
+                  "independent rigid-impact model, transitions between them — and on RotorTdb over random "
+                  "parameters, each record's truth decided from its own generator's physics "
+                  "(`crates/orbit-corpus`). Accuracy per truth class for the identifier, and over all "
+                  "classes for it, without its estimator and by the paper's rule, under the installation "
+                  "imperfections at their maxima; SNR on c²/2 as above. Written by `corpus-eval` "
+                  "(`crates/corpus-eval`) and included here as it stands.")
+        md.append("")
+        md.extend(corpus.read_text().rstrip("\n").splitlines())
+    else:
+        md.append("Run `cargo run --release -p corpus-eval -- --markdown docs/validation/corpus.md` "
+                  "for the identifier on the orbit corpus.")
+    md.append("")
+    return md
+
+
 def robustness_section(a, results, names, entries, rsnrs, conds, figs, limits, limited, nruns, elapsed, tw):
     """The 'Real installation' section (markdown lines) and its summary; `tw` names the truth
     window."""

@@ -246,7 +246,7 @@ pub fn score_all(
         .flat_map(|c| (0..records.len()).map(move |r| (c, r)))
         .collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
-    let results = std::sync::Mutex::new(vec![Vec::new(); jobs.len()]);
+    let results = std::sync::Mutex::new(vec![None; jobs.len()]);
     std::thread::scope(|s| {
         for _ in 0..threads.max(1) {
             s.spawn(|| {
@@ -255,7 +255,7 @@ pub fn score_all(
                     let Some(&(c, r)) = jobs.get(j) else { break };
                     let seed = 0x5eed_0000 + (c as u64) * 7919 + r as u64;
                     let sc = score_record(&records[r], &conditions[c], seed, rules);
-                    results.lock().unwrap()[j] = vec![sc];
+                    results.lock().unwrap()[j] = Some(sc);
                 }
             });
         }
@@ -264,7 +264,7 @@ pub fn score_all(
         .into_inner()
         .unwrap()
         .into_iter()
-        .map(|mut v| v.pop().expect("every job ran"))
+        .map(|r| r.expect("every job ran"))
         .collect();
     flat.chunks(records.len().max(1))
         .map(|c| c.to_vec())

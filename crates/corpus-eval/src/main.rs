@@ -7,7 +7,13 @@
 //!
 //! `--seed` picks the corpus (default: drawn from the clock, printed, so that a run can be
 //! repeated); `--records` records per family (default 24); `--quick` only the perfect
-//! installation and the installations at their maxima noise-free.
+//! installation and the installations at their maxima noise-free; `--family NAME` one family.
+//!
+//! `--export DIR [--snr DB]` writes the records instead, as the sensors of the perfect
+//! installation read them (noise-free, or at the SNR): one CSV per record (`time`, `x`, `y`,
+//! `truth`, `counted`: the truth code and whether the sample counts in the accuracy) and
+//! `index.json` with each record's file, clearance, sample rate and the library's accuracy on
+//! it, so that an importer of the FMU can score it the same way.
 
 use std::fmt::Write as _;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
@@ -30,6 +36,8 @@ struct Args {
     markdown: Option<String>,
     quick: bool,
     families: Vec<Family>,
+    export: Option<String>,
+    snr: Option<f64>,
 }
 
 fn parse() -> Result<Args, String> {
@@ -42,6 +50,8 @@ fn parse() -> Result<Args, String> {
         markdown: None,
         quick: false,
         families: Family::ALL.to_vec(),
+        export: None,
+        snr: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -51,6 +61,8 @@ fn parse() -> Result<Args, String> {
             "--seed" => a.seed = val()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--markdown" => a.markdown = Some(val()?),
             "--quick" => a.quick = true,
+            "--export" => a.export = Some(val()?),
+            "--snr" => a.snr = Some(val()?.parse().map_err(|e| format!("--snr: {e}"))?),
             "--family" => {
                 let v = val()?;
                 let f = Family::ALL
@@ -77,6 +89,13 @@ fn main() {
             std::process::exit(2);
         }
     };
+    if let Some(dir) = &args.export {
+        if let Err(e) = export(&args, dir) {
+            eprintln!("corpus-eval: exporting to {dir}: {e}");
+            std::process::exit(1);
+        }
+        return;
+    }
     let noise: &[Option<f64>] = if args.quick { &NOISE[..1] } else { &NOISE };
     let conds = conditions(noise);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -184,4 +203,68 @@ fn worst(md: &mut String, conds: &[Condition], scores: &[Vec<RecordScore>]) {
         );
     }
     let _ = writeln!(md);
+}
+
+/// Writes the records of the selected families, as the perfect installation's sensors read
+/// them, with their truth and the samples that count (see the module documentation).
+fn export(args: &Args, dir: &str) -> std::io::Result<()> {
+    use std::io::Write as _;
+    let dir = std::path::Path::new(dir);
+    std::fs::create_dir_all(dir)?;
+    let cond = Condition {
+        installation_name: "perfect",
+        installation: orbit_corpus::Installation::PERFECT,
+        snr_db: args.snr,
+    };
+    let mut index = Vec::new();
+    for &family in &args.families {
+        for (i, rec) in orbit_corpus::corpus(family, args.seed, args.records)
+            .iter()
+            .enumerate()
+        {
+            let noise_seed = 77 + i as u64;
+            let (x, y, clearance) =
+                orbit_corpus::measure(rec, &cond.installation, cond.snr_db, noise_seed);
+            let fs = rec.sample_rate;
+            let time: Vec<f64> = (0..rec.len()).map(|k| k as f64 / fs).collect();
+            let window = corpus_eval::settings(clearance, fs, true).window_len as f64 / fs;
+            // The accuracy counts the class after sample k at time (k + 1)/fs, as the library does.
+            let after: Vec<f64> = time.iter().map(|t| t + 1.0 / fs).collect();
+            let counted = orbit_class::score::away_from_changes(
+                &after,
+                &rec.truth,
+                window,
+                corpus_eval::truth_lag(rec),
+                window,
+            );
+            let name = format!("{}_{i}.csv", family.name());
+            let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join(&name))?);
+            writeln!(f, "time,x,y,truth,counted")?;
+            for k in 0..rec.len() {
+                writeln!(
+                    f,
+                    "{:.9},{:e},{:e},{},{}",
+                    time[k],
+                    x[k],
+                    y[k],
+                    rec.truth[k].code(),
+                    u8::from(counted[k])
+                )?;
+            }
+            let score = corpus_eval::score_record(rec, &cond, noise_seed, &[Rule::Identifier]);
+            index.push(serde_json::json!({
+                "file": name,
+                "family": family.name(),
+                "kind": rec.kind,
+                "seed": rec.seed,
+                "clearance": clearance,
+                "sample_rate": fs,
+                "accuracy": score.rules[0].tally.accuracy(),
+            }));
+        }
+    }
+    std::fs::write(
+        dir.join("index.json"),
+        serde_json::to_string_pretty(&index).map_err(std::io::Error::other)?,
+    )
 }

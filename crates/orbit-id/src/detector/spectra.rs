@@ -18,8 +18,8 @@ use crate::settings::Settings;
 /// Directionality `|P₊ − P₋|/(P₊ + P₋)` above which a line of `x + i·y` is a whirl (the
 /// forward and backward powers differ by more than a factor 2).
 const DIRECTIONAL: f64 = 1.0 / 3.0;
-/// Half-width (bins) of the neighbourhood against which a runout line must stand out, and the
-/// share of that neighbourhood's forward excess power its main lobe (±2 bins) must hold.
+/// Bins above a sensor line's lobe against which it must stand out, and the share of the
+/// power of its lobe and twice those bins that the lobe must hold.
 const RUNOUT_SPREAD_BINS: usize = 10;
 const RUNOUT_CONCENTRATION: f64 = 0.7;
 /// Harmonics of the swing (of the dominant line of `x` below the split) that are neither a
@@ -44,12 +44,11 @@ const FAST_BAND_OVER_SWING: f64 = 3.5;
 const RUNOUT_PEAK_OVER_NEIGHBOURS: f64 = 20.0;
 /// Largest share of a sensor line's power its harmonics (2f, 3f) may hold.
 const RUNOUT_HARMONICS: f64 = 0.01;
-/// Largest forward line taken for runout, clearances (the sensor targets' runout is 1–5 %).
+/// Largest radial amplitude taken for a sensor line, clearances (targets' runout is 1–5 %, an
+/// out-of-round target's ripple up to 3 %); a larger line is the orbit.
 const RUNOUT_MAX: f64 = 0.1;
-/// Smallest forward line taken for runout, clearances. Below it the line changes the cues
-/// by less than their margins, and it is as likely the journal's own synchronous motion
-/// between impacts (the unbalance response of a chattering rotor, `e/c` ≈ 1 %), which the
-/// envelope must not widen over.
+/// Smallest radial amplitude taken for a sensor line, clearances: below it the line changes the
+/// cues by less than their margins.
 const RUNOUT_MIN: f64 = 0.005;
 
 /// The dominant line of the spectrum of `x` (outside the DC main lobe, below Nyquist).
@@ -93,8 +92,9 @@ pub(super) struct SpectralCues {
     pub noise_variance: f64,
     pub x_line: XLine,
     pub z_line: ZLine,
-    /// RMS amplitude of the motion above `split_frequency` other than the sensor line and the
-    /// swing's low harmonics, noise removed, m (see [`Spectra::fast_motion`]).
+    /// RMS amplitude of the radial motion above a few swing frequencies other than the sensor
+    /// line, the strongest fast line and the swing's harmonics, noise removed, m (see
+    /// [`Spectra::fast_motion`]).
     pub fast_motion: f64,
     /// The sharp single tone above `split_frequency` that may be the sensors' own line
     /// (runout or an out-of-round target, see [`SensorErrors`]); None when none passes.
@@ -245,7 +245,6 @@ impl Spectra {
             .process_with_scratch(&mut self.buf, &mut self.scratch);
     }
 
-    /// The spectral cues of the transformed window.
     /// The spectral cues of the transformed window, whose orbit centre lies at `(du, dv)` from
     /// the bore centre (clearances; the radial direction of the fast motion).
     pub fn analyse(&mut self, s: &Settings, du: f64, dv: f64) -> SpectralCues {

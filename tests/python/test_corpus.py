@@ -45,9 +45,10 @@ def fmu_accuracy(path, clearance: float, fs: float) -> float:
 
 
 @pytest.mark.parametrize("family, snr, floor", [
+    # Floors a few points under what the sample measured when they were set (100 % each).
     ("pendulum", None, 0.97),   # swings with and without a symmetric 1x ripple of the radius
-    ("impact", None, 0.70),     # the independent rigid-impact model: chatter and bouncing
-    ("pendulum", 20.0, 0.90),
+    ("impact", None, 0.97),     # the independent rigid-impact model: chatter and bouncing
+    ("pendulum", 20.0, 0.97),
 ])
 def test_the_fmu_identifies_corpus_records_as_the_library_does(tmp_path, family, snr, floor):
     index = export(tmp_path, family, 3, snr)

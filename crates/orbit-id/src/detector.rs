@@ -457,9 +457,10 @@ impl Detector {
         // A swing whose radius moves only slowly follows the wall, whatever its texture
         // against a circle (the ellipse of unequal gains): flights move the radius fast.
         let s = &self.settings;
-        let slow_swing = spec.x_line.significant
-            && spec.x_line.frequency < s.split_frequency
-            && spec.fast_motion <= 0.5 * fast_floor(s) * s.clearance;
+        // (Under noise that hides motion of that size, the slowness is not established.)
+        let slow = 0.5 * fast_floor(s) * s.clearance;
+        let slow_swing =
+            spec.swinging && spec.fast_motion <= slow && spec.fast_motion_limit <= slow;
         let texture = self.update_geometry(errors, spec.coherent(), slow_swing);
         let s = &self.settings;
         let cues = Cues::measure(&self.state, s, &spec, errors, texture);

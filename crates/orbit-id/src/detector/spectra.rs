@@ -96,9 +96,14 @@ pub(super) struct SpectralCues {
     /// line, the strongest fast line and the swing's harmonics, noise removed, m (see
     /// [`Spectra::fast_motion`]).
     pub fast_motion: f64,
+    /// The smallest fast motion the noise lets the spectrum measure, m: the three standard
+    /// deviations of the noise's sum that [`Spectra::fast_motion`] subtracts, as an amplitude.
+    pub fast_motion_limit: f64,
     /// The sharp single tone above `split_frequency` that may be the sensors' own line
     /// (runout or an out-of-round target, see [`SensorErrors`]); None when none passes.
     pub sensor_line: Option<SensorLine>,
+    /// The line of `x` is significant and below `split_frequency`: the journal swings.
+    pub swinging: bool,
 }
 
 /// A sharp single tone of the full spectrum at `±f`: its forward and backward amplitudes and
@@ -157,10 +162,12 @@ impl SensorErrors {
     /// The sensor errors of a window whose orbit centre lies at `(du, dv)` from the bore
     /// centre (clearances): the sensor line counts by its radial amplitude there.
     ///
-    /// Under noise above [`SYMMETRIC_LINE_MAX_NOISE`] only the one-sided part of the line
-    /// counts (a turning runout vector): a symmetric pair can then as well be the fundamental
-    /// of a rotor hopping once a revolution whose harmonics the noise hides, and a symmetric
-    /// ripple of a few per cent changes the cues by less than their noise allowances.
+    /// Only the one-sided part of the line counts (a turning runout vector) under noise above
+    /// [`SYMMETRIC_LINE_MAX_NOISE`] and when the journal does not swing: a symmetric pair can
+    /// then as well be the fundamental of a rotor hopping once a revolution, whose harmonics
+    /// the noise hides or whose contact point stays put; an out-of-round target's ripple shows
+    /// as the sensors' own along a swing, riding on the arc the journal traces, and under noise
+    /// a ripple of a few per cent changes the cues by less than their noise allowances.
     pub fn new(spec: &SpectralCues, clearance: f64, du: f64, dv: f64) -> SensorErrors {
         let noise = spec.noise_variance.sqrt() / clearance;
         SensorErrors {
@@ -168,7 +175,7 @@ impl SensorErrors {
             runout: spec
                 .sensor_line
                 .map(|l| {
-                    if noise > SYMMETRIC_LINE_MAX_NOISE {
+                    if noise > SYMMETRIC_LINE_MAX_NOISE || !spec.swinging {
                         (l.forward - l.backward).abs() / clearance
                     } else {
                         l.radial_amplitude(du, dv) / clearance
@@ -267,12 +274,16 @@ impl Spectra {
             floor: floor_z,
         };
         let line = self.sensor_line(grid, swing, s);
+        let (fast_motion, fast_motion_limit) =
+            self.fast_motion(grid, swing, line.map(|l| l.1), (du, dv), s);
         SpectralCues {
             noise_variance: floor_z / (2.0 * self.taper_sq_sum),
             x_line,
             z_line: self.z_line(kz, floor_z, df, s),
             sensor_line: line.map(|l| l.0),
-            fast_motion: self.fast_motion(grid, swing, line.map(|l| l.1), (du, dv), s),
+            swinging: x_line.significant && x_line.frequency < s.split_frequency,
+            fast_motion,
+            fast_motion_limit,
         }
     }
 
@@ -357,6 +368,8 @@ impl Spectra {
         }
     }
 
+    /// Fast radial motion and the smallest the noise lets it measure (see below), m.
+    ///
     /// Fast radial motion: the RMS amplitude, m, of the radial projection of the orbit (along
     /// `(du, dv)`, the direction of the orbit centre from the bore centre) above a few swing
     /// frequencies, besides the sensor line (`line`: its peak bin and half-width) and the
@@ -371,7 +384,7 @@ impl Spectra {
         line: Option<(usize, usize)>,
         (du, dv): (f64, f64),
         s: &Settings,
-    ) -> f64 {
+    ) -> (f64, f64) {
         let Grid {
             kmin,
             df,
@@ -419,8 +432,10 @@ impl Spectra {
             sum += 0.5 * (p + m.conj()).norm_sqr();
             bins += 1;
         }
-        let excess = sum - floor_z * (bins as f64 + 3.0 * (bins as f64).sqrt());
-        (excess.max(0.0) / (n as f64 * self.taper_sq_sum)).sqrt()
+        let margin = 3.0 * floor_z * (bins as f64).sqrt();
+        let excess = sum - floor_z * bins as f64 - margin;
+        let scale = n as f64 * self.taper_sq_sum;
+        ((excess.max(0.0) / scale).sqrt(), (margin / scale).sqrt())
     }
 
     /// The sensor line: a small sharp line above the split frequency that the sensors, not

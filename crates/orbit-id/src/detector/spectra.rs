@@ -406,24 +406,30 @@ impl Spectra {
         } else {
             Complex64::new(1.0, 0.0)
         };
-        let highest = swing.map_or(0, |w| w.highest_harmonic(floor));
-        let swing_harmonic = |k: usize| swing.is_some_and(|w| w.at_harmonic(k, df, highest));
+        let harmonics = swing.map_or_else(HarmonicBins::default, |w| {
+            w.harmonic_bins(df, w.highest_harmonic(floor))
+        });
         // The strongest fast line: the journal rocking along the wall at 1× under its
         // unbalance, whose radial projection the swing modulates into sidebands at ±f_p, ±2f_p
         // (or a sensor line, or the fundamental of the impacts). Its neighbourhood is left out;
         // the impacts show in the harmonics beyond it.
         let side = ((fp / df).ceil() as usize).max(1) + 2;
-        let peak = (start..half)
-            .filter(|&k| !swing_harmonic(k))
-            .max_by(|&a, &b| (pz[a] + pz[n - a]).total_cmp(&(pz[b] + pz[n - b])));
-        let (mut sum, mut bins) = (0.0, 0usize);
-        for k in start..half {
-            if line.is_some_and(|(kr, side)| k.abs_diff(kr) <= 2 * side)
-                || peak.is_some_and(|kp| k.abs_diff(kp) <= 2 * side)
-                || swing_harmonic(k)
-            {
-                continue;
+        let mut excluded = [(0, 0); SWING_HARMONICS + 2];
+        let mut count = harmonics.count;
+        excluded[..count].copy_from_slice(&harmonics.ranges[..count]);
+        let (mut peak, mut best) = (None, f64::NEG_INFINITY);
+        for_each_bin_outside(start, half, &mut excluded[..count], |k| {
+            let p = pz[k] + pz[n - k];
+            if p > best {
+                (peak, best) = (Some(k), p);
             }
+        });
+        for (k, width) in [line, peak.map(|k| (k, side))].into_iter().flatten() {
+            excluded[count] = (k.saturating_sub(2 * width), k + 2 * width);
+            count += 1;
+        }
+        let (mut sum, mut bins) = (0.0, 0usize);
+        for_each_bin_outside(start, half, &mut excluded[..count], |k| {
             // The radial projection `Re(z·e^{−iψ})` has the spectrum
             // `R_k = (Z_k e^{−iψ} + conj(Z_{N−k} e^{−iψ}))/2`, as `x` has for ψ = 0; its two
             // sides hold `2|R_k|²`, of which white noise puts `2σ²Σw²`, the floor of `|Z_k|²`.
@@ -431,7 +437,7 @@ impl Spectra {
             let m = self.buf[n - k] * turn;
             sum += 0.5 * (p + m.conj()).norm_sqr();
             bins += 1;
-        }
+        });
         let margin = 3.0 * floor_z * (bins as f64).sqrt();
         let excess = sum - floor_z * bins as f64 - margin;
         let scale = n as f64 * self.taper_sq_sum;
@@ -475,9 +481,11 @@ impl Spectra {
         let (mut kr, mut br) = (0, 0.0);
         // A swing's harmonic is planar: a line at its frequency that is nearly all forward is
         // the runout vector, not the swing.
-        let highest = swing.map_or(0, |w| w.highest_harmonic(0.5 * RUNOUT_MIN));
+        let harmonics = swing.map_or_else(HarmonicBins::default, |w| {
+            w.harmonic_bins(df, w.highest_harmonic(0.5 * RUNOUT_MIN))
+        });
         let swing_harmonic = |k: usize| {
-            swing.is_some_and(|w| w.at_harmonic(k, df, highest))
+            harmonics.contains(k)
                 && (pz[k] - pz[n - k]).abs() <= RUNOUT_ONE_SIDED * (pz[k] + pz[n - k])
         };
         for k in ksplit..half {
@@ -579,11 +587,55 @@ impl Swing {
         highest
     }
 
-    /// Whether bin `k` (of width `df` Hz) lies at a harmonic `2..=highest` of the swing.
-    fn at_harmonic(&self, k: usize, df: f64, highest: usize) -> bool {
-        let f = k as f64 * df;
-        let h = (f / self.frequency).round();
-        h >= 2.0 && h <= highest as f64 && (f - h * self.frequency).abs() <= 2.5 * df
+    /// The bins (of width `df` Hz) within 2.5 bins of the harmonics `2..=highest` of the swing.
+    fn harmonic_bins(&self, df: f64, highest: usize) -> HarmonicBins {
+        let mut out = HarmonicBins::default();
+        for h in 2..=highest.min(SWING_HARMONICS) {
+            let centre = h as f64 * self.frequency / df;
+            out.ranges[out.count] = (
+                (centre - 2.5).ceil().max(0.0) as usize,
+                (centre + 2.5).floor().max(0.0) as usize,
+            );
+            out.count += 1;
+        }
+        out
+    }
+}
+
+/// Bin ranges (inclusive) at the harmonics of the swing, at most [`SWING_HARMONICS`] of them.
+#[derive(Debug, Clone, Copy, Default)]
+struct HarmonicBins {
+    ranges: [(usize, usize); SWING_HARMONICS],
+    count: usize,
+}
+
+impl HarmonicBins {
+    /// Whether bin `k` lies in one of the ranges.
+    fn contains(&self, k: usize) -> bool {
+        self.ranges[..self.count]
+            .iter()
+            .any(|&(lo, hi)| (lo..=hi).contains(&k))
+    }
+}
+
+/// Calls `f` for every bin of `start..end` outside the inclusive ranges `excluded` (sorted in
+/// place; they may overlap), in order.
+fn for_each_bin_outside(
+    start: usize,
+    end: usize,
+    excluded: &mut [(usize, usize)],
+    mut f: impl FnMut(usize),
+) {
+    excluded.sort_unstable();
+    let mut k = start;
+    for &(lo, hi) in excluded.iter() {
+        for j in k..lo.min(end) {
+            f(j);
+        }
+        k = k.max(hi + 1);
+    }
+    for j in k..end {
+        f(j);
     }
 }
 

@@ -15,7 +15,7 @@
 #![forbid(unsafe_code)]
 
 use orbit_class::OrbitClass;
-use orbit_class::score::{self, Latency};
+use orbit_class::score;
 use orbit_corpus::{Family, Installation, Record};
 use orbit_id::{Detector, Settings};
 use serde::Serialize;
@@ -109,14 +109,11 @@ impl Condition {
     }
 }
 
-/// The class series a rule reports after each sample of a record, and the latencies of the
-/// record's responses.
+/// How one rule scored on a record.
 #[derive(Debug, Clone)]
 pub struct RuleScore {
     pub rule: Rule,
     pub tally: Tally,
-    /// Latency of every established response (s), None when never reported.
-    pub latencies: Vec<Option<f64>>,
 }
 
 /// One record under one condition.
@@ -171,6 +168,16 @@ pub fn truth_lag(rec: &Record) -> f64 {
 /// The plant's default truth window, s (RotorTdb's `truth_window`).
 const PLANT_TRUTH_WINDOW: f64 = 0.1;
 
+/// The samples of a record that count in the accuracy, for an identifier whose analysis
+/// window is `window` s: the class reported after sample `k` is taken at time `(k + 1)/f_s`,
+/// counted after the first window and away from every change of the truth (from the truth's
+/// lag before it to one window after it).
+pub fn counted(rec: &Record, window: f64) -> Vec<bool> {
+    let fs = rec.sample_rate;
+    let time: Vec<f64> = (1..=rec.len()).map(|k| k as f64 / fs).collect();
+    score::away_from_changes(&time, &rec.truth, window, truth_lag(rec), window)
+}
+
 /// Scores one record under one condition for the given rules.
 pub fn score_record(
     rec: &Record,
@@ -180,12 +187,12 @@ pub fn score_record(
 ) -> RecordScore {
     let (x, y, clearance) = orbit_corpus::measure(rec, &cond.installation, cond.snr_db, noise_seed);
     let fs = rec.sample_rate;
-    let time: Vec<f64> = (1..=rec.len()).map(|k| k as f64 / fs).collect();
+    // Estimator on and off share the window: it follows from the clearance and the rate.
+    let counted = counted(rec, settings(clearance, fs, true).window_len as f64 / fs);
     let mut out = Vec::with_capacity(rules.len());
     let mut full: Option<(Vec<OrbitClass>, Vec<OrbitClass>)> = None;
     for &rule in rules {
         let s = settings(clearance, fs, rule != Rule::EstimatorOff);
-        let window = s.window_len as f64 / fs;
         let series = match rule {
             Rule::Identifier | Rule::Paper => {
                 let (class, paper) = full.get_or_insert_with(|| run(&x, &y, s)).clone();
@@ -193,19 +200,9 @@ pub fn score_record(
             }
             Rule::EstimatorOff => run(&x, &y, s).0,
         };
-        let counted = score::away_from_changes(&time, &rec.truth, window, truth_lag(rec), window);
-        let latencies = score::latencies(&time, &rec.truth, &series, window)
-            .into_iter()
-            .filter_map(|r| match r.latency {
-                Latency::Transient => None,
-                Latency::Never => Some(None),
-                Latency::After(l) => Some(Some(l)),
-            })
-            .collect();
         out.push(RuleScore {
             rule,
             tally: Tally::of(&rec.truth, &series, &counted),
-            latencies,
         });
     }
     RecordScore {

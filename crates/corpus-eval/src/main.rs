@@ -228,15 +228,7 @@ fn export(args: &Args, dir: &str) -> std::io::Result<()> {
             let fs = rec.sample_rate;
             let time: Vec<f64> = (0..rec.len()).map(|k| k as f64 / fs).collect();
             let window = corpus_eval::settings(clearance, fs, true).window_len as f64 / fs;
-            // The accuracy counts the class after sample k at time (k + 1)/fs, as the library does.
-            let after: Vec<f64> = time.iter().map(|t| t + 1.0 / fs).collect();
-            let counted = orbit_class::score::away_from_changes(
-                &after,
-                &rec.truth,
-                window,
-                corpus_eval::truth_lag(rec),
-                window,
-            );
+            let counted = corpus_eval::counted(rec, window);
             let name = format!("{}_{i}.csv", family.name());
             let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join(&name))?);
             writeln!(f, "time,x,y,truth,counted")?;

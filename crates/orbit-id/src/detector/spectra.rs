@@ -406,9 +406,7 @@ impl Spectra {
         } else {
             Complex64::new(1.0, 0.0)
         };
-        let harmonics = swing.map_or_else(HarmonicBins::default, |w| {
-            w.harmonic_bins(df, w.highest_harmonic(floor))
-        });
+        let harmonics = HarmonicBins::of(swing, df, floor);
         // The strongest fast line: the journal rocking along the wall at 1× under its
         // unbalance, whose radial projection the swing modulates into sidebands at ±f_p, ±2f_p
         // (or a sensor line, or the fundamental of the impacts). Its neighbourhood is left out;
@@ -481,9 +479,7 @@ impl Spectra {
         let (mut kr, mut br) = (0, 0.0);
         // A swing's harmonic is planar: a line at its frequency that is nearly all forward is
         // the runout vector, not the swing.
-        let harmonics = swing.map_or_else(HarmonicBins::default, |w| {
-            w.harmonic_bins(df, w.highest_harmonic(0.5 * RUNOUT_MIN))
-        });
+        let harmonics = HarmonicBins::of(swing, df, 0.5 * RUNOUT_MIN);
         let swing_harmonic = |k: usize| {
             harmonics.contains(k)
                 && (pz[k] - pz[n - k]).abs() <= RUNOUT_ONE_SIDED * (pz[k] + pz[n - k])
@@ -610,6 +606,14 @@ struct HarmonicBins {
 }
 
 impl HarmonicBins {
+    /// The bins of the swing's harmonics that may be as large as `amplitude` (clearances);
+    /// none without a swing.
+    fn of(swing: Option<Swing>, df: f64, amplitude: f64) -> HarmonicBins {
+        swing.map_or_else(HarmonicBins::default, |w| {
+            w.harmonic_bins(df, w.highest_harmonic(amplitude))
+        })
+    }
+
     /// Whether bin `k` lies in one of the ranges.
     fn contains(&self, k: usize) -> bool {
         self.ranges[..self.count]

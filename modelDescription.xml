@@ -123,6 +123,10 @@
       <Boolean start="true"/></ScalarVariable>
     <!-- 43 --><ScalarVariable name="bore_tolerance" valueReference="117" causality="parameter" variability="fixed" description="Plausibility bound of the bore estimate: its radius may differ from clearance, and its centre from the sensor zero, by at most this fraction of clearance">
       <Real start="0.3" min="0.01" max="0.9" unit="1"/></ScalarVariable>
+    <!-- 44 --><ScalarVariable name="touchdown" valueReference="33" causality="output" variability="discrete" description="True from the first contact with the estimated bore (the sample that touches when noise-free, a few milliseconds of averaging at SNR 10 dB) until a whole analysis window has passed without contact">
+      <Boolean/></ScalarVariable>
+    <!-- 45 --><ScalarVariable name="early_decision" valueReference="118" causality="parameter" variability="fixed" description="Let the short analyses report a class before the analysis window confirms it (contact onset, a full rub over the top of the bore, repeated impacts, a swing of half a pendulum period); false reports the analyses' class alone, one window and the debounce after a change">
+      <Boolean start="true"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -149,6 +153,7 @@
       <Unknown index="39"/>
       <Unknown index="40"/>
       <Unknown index="41"/>
+      <Unknown index="44"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -174,6 +179,7 @@
       <Unknown index="39"/>
       <Unknown index="40"/>
       <Unknown index="41"/>
+      <Unknown index="44"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -18,8 +18,9 @@
 //!   previous communication point `t_prev` and those of `t`. This is exact for signals linear
 //!   between communication points, at the price of one communication step of delay.
 //!
-//! Outputs change only when an analysis completes (every `hop` samples once the window has
-//! filled); they are `discrete`.
+//! `orbit_class`, `confidence` and `touchdown` may change at any sample (the short analyses);
+//! the other outputs change when an analysis completes (every `hop` samples once the window
+//! has filled). All are `discrete`.
 #![deny(unsafe_code)]
 
 use fmu_export::{Environment, EventLog, FmuModel, ModelInfo, StepOutcome};
@@ -98,6 +99,7 @@ pub fn settings_from(p: &Parameters) -> Result<Settings, String> {
     s.hysteresis = u32::try_from(p.hysteresis).unwrap_or(1);
     s.bore_estimation = p.bore_estimation;
     s.bore_tolerance = p.bore_tolerance;
+    s.early_decision = p.early_decision;
     s.validate().map_err(|e| format!("parameter {e}"))?;
     Ok(s)
 }
@@ -120,6 +122,7 @@ fn interpolation_from(p: &Parameters) -> Result<Interpolation, String> {
 
 fn write_outputs(vars: &mut Variables, d: &Decision, det: &Detector) {
     vars.orbit_class = d.class.code();
+    vars.touchdown = d.touchdown;
     vars.mean_radius_ratio = d.mean_radius_ratio;
     vars.dominant_frequency = d.dominant_frequency;
     vars.whirl_frequency = d.whirl_frequency;
@@ -178,16 +181,21 @@ impl OrbitIdentifier {
         while self.next_sample < end {
             let tk = self.grid_time(self.next_sample);
             let (x, y) = at(tk);
-            let before = self.detector.decision().class;
-            if self.detector.push(x, y) && log.enabled() {
-                let after = self.detector.decision().class;
-                if after != before {
+            let before = *self.detector.decision();
+            self.detector.push(x, y);
+            if log.enabled() {
+                let after = self.detector.decision();
+                if after.touchdown != before.touchdown {
+                    log.event(format_args!("t = {tk:.6} s: touchdown {}", after.touchdown));
+                }
+                if after.class != before.class {
                     log.event(format_args!(
-                        "t = {tk:.6} s: orbit class {} -> {} ({}), confidence {:.2}",
-                        before.code(),
-                        after.code(),
-                        after,
-                        self.detector.decision().confidence
+                        "t = {tk:.6} s: orbit class {} -> {} ({}), confidence {:.2}{}",
+                        before.class.code(),
+                        after.class.code(),
+                        after.class,
+                        after.confidence,
+                        if after.early { ", short analyses" } else { "" }
                     ));
                 }
             }

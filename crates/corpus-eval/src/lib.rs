@@ -4,9 +4,15 @@
 //! it reports after each sample compared with the record's truth, which its generator decided
 //! from its own physics.
 //!
-//! Three rules are scored on the same samples: the identifier as shipped
-//! ([`Rule::Identifier`]), the same with its bore estimator off ([`Rule::EstimatorOff`]), and
-//! the source paper's rule alone ([`Rule::Paper`], the detector's `paper_class`).
+//! Four rules are scored on the same samples: the identifier as shipped
+//! ([`Rule::Identifier`]), the same with its bore estimator off ([`Rule::EstimatorOff`]) or
+//! with its short analyses off ([`Rule::SingleWindow`], the class of the analysis window
+//! alone), and the source paper's rule alone ([`Rule::Paper`], the detector's `paper_class`).
+//!
+//! Besides the accuracy, each rule's latency on every established response of the truth
+//! (`orbit_class::score::held_latencies`: from the start of the response to the first sample
+//! after which the class equals it for [`HOLD`]), and the identifier's `touchdown` against the
+//! generator's first contact.
 //!
 //! Which samples count is the definition of docs/validation.md (`orbit_class::score`): after
 //! the first analysis window, and away from every change of the truth — from the truth's own
@@ -28,19 +34,31 @@ pub enum Rule {
     /// The identifier with `bore_estimation = false`: every cue against the clearance
     /// parameter about the sensor zero.
     EstimatorOff,
+    /// The identifier with `early_decision = false`: the class of the analysis window alone,
+    /// one window and the debounce after a change.
+    SingleWindow,
     /// The source paper's rule alone on the identifier's window (`paper_class`).
     Paper,
 }
 
+/// How long a class must stay right for a response to count as found, s.
+pub const HOLD: f64 = 0.05;
+
 impl Rule {
     /// Every rule, in the order of the tables.
-    pub const ALL: [Rule; 3] = [Rule::Identifier, Rule::EstimatorOff, Rule::Paper];
+    pub const ALL: [Rule; 4] = [
+        Rule::Identifier,
+        Rule::EstimatorOff,
+        Rule::SingleWindow,
+        Rule::Paper,
+    ];
 
     /// Short name for tables.
     pub fn name(self) -> &'static str {
         match self {
             Rule::Identifier => "identifier",
             Rule::EstimatorOff => "estimator off",
+            Rule::SingleWindow => "single window",
             Rule::Paper => "paper",
         }
     }
@@ -114,6 +132,8 @@ impl Condition {
 pub struct RuleScore {
     pub rule: Rule,
     pub tally: Tally,
+    /// The latency of every established response, s (None: never found).
+    pub latencies: Vec<Option<f64>>,
 }
 
 /// One record under one condition.
@@ -125,6 +145,11 @@ pub struct RecordScore {
     pub params: Vec<(&'static str, f64)>,
     pub clearance: f64,
     pub rules: Vec<RuleScore>,
+    /// The identifier's `touchdown` against the generator's contact: the time from the first
+    /// contact to the first `touchdown`, s (None when either never happens), and whether it
+    /// rose on a record that never touches.
+    pub touchdown_delay: Option<f64>,
+    pub false_touchdown: bool,
 }
 
 impl RecordScore {
@@ -142,19 +167,53 @@ pub fn settings(clearance: f64, sample_rate: f64, bore_estimation: bool) -> Sett
     s
 }
 
-/// Runs a detector over the measured signals; returns the reported class and the paper's
-/// class after each sample.
-pub fn run(x: &[f64], y: &[f64], settings: Settings) -> (Vec<OrbitClass>, Vec<OrbitClass>) {
+/// The settings a rule runs with for a record.
+pub fn rule_settings(rule: Rule, clearance: f64, sample_rate: f64) -> Settings {
+    let mut s = settings(clearance, sample_rate, rule != Rule::EstimatorOff);
+    s.early_decision = rule != Rule::SingleWindow;
+    s
+}
+
+/// What a detector reported after each sample of a record.
+#[derive(Debug, Clone, Default)]
+pub struct Run {
+    pub class: Vec<OrbitClass>,
+    pub paper: Vec<OrbitClass>,
+    pub touchdown: Vec<bool>,
+}
+
+/// Runs a detector over the measured signals.
+pub fn run(x: &[f64], y: &[f64], settings: Settings) -> Run {
     let mut det = Detector::new(settings).expect("derived settings are valid");
-    let mut class = Vec::with_capacity(x.len());
-    let mut paper = Vec::with_capacity(x.len());
+    let mut out = Run {
+        class: Vec::with_capacity(x.len()),
+        paper: Vec::with_capacity(x.len()),
+        touchdown: Vec::with_capacity(x.len()),
+    };
     for (&a, &b) in x.iter().zip(y) {
         det.push(a, b);
         let d = det.decision();
-        class.push(d.class);
-        paper.push(d.paper_class);
+        out.class.push(d.class);
+        out.paper.push(d.paper_class);
+        out.touchdown.push(d.touchdown);
     }
-    (class, paper)
+    out
+}
+
+/// The time of sample `k`'s report, s: after sample `k`, at `(k + 1)/f_s`.
+pub fn report_times(rec: &Record) -> Vec<f64> {
+    (1..=rec.len())
+        .map(|k| k as f64 / rec.sample_rate)
+        .collect()
+}
+
+/// The latency of every established response of the record's truth for a class series
+/// (`orbit_class::score::held_latencies` with [`HOLD`]).
+pub fn latencies(rec: &Record, class: &[OrbitClass]) -> Vec<Option<f64>> {
+    score::held_latencies(&report_times(rec), &rec.truth, class, HOLD)
+        .into_iter()
+        .map(|r| r.latency)
+        .collect()
 }
 
 /// How late the record's truth changes after the motion does, s: the impact model decides it
@@ -173,9 +232,13 @@ const PLANT_TRUTH_WINDOW: f64 = 0.1;
 /// counted after the first window and away from every change of the truth (from the truth's
 /// lag before it to one window after it).
 pub fn counted(rec: &Record, window: f64) -> Vec<bool> {
-    let fs = rec.sample_rate;
-    let time: Vec<f64> = (1..=rec.len()).map(|k| k as f64 / fs).collect();
-    score::away_from_changes(&time, &rec.truth, window, truth_lag(rec), window)
+    score::away_from_changes(
+        &report_times(rec),
+        &rec.truth,
+        window,
+        truth_lag(rec),
+        window,
+    )
 }
 
 /// Scores one record under one condition for the given rules.
@@ -190,21 +253,32 @@ pub fn score_record(
     // Estimator on and off share the window: it follows from the clearance and the rate.
     let counted = counted(rec, settings(clearance, fs, true).window_len as f64 / fs);
     let mut out = Vec::with_capacity(rules.len());
-    let mut full: Option<(Vec<OrbitClass>, Vec<OrbitClass>)> = None;
+    let mut full: Option<Run> = None;
     for &rule in rules {
-        let s = settings(clearance, fs, rule != Rule::EstimatorOff);
         let series = match rule {
             Rule::Identifier | Rule::Paper => {
-                let (class, paper) = full.get_or_insert_with(|| run(&x, &y, s)).clone();
-                if rule == Rule::Paper { paper } else { class }
+                let s = rule_settings(Rule::Identifier, clearance, fs);
+                let r = full.get_or_insert_with(|| run(&x, &y, s));
+                if rule == Rule::Paper {
+                    r.paper.clone()
+                } else {
+                    r.class.clone()
+                }
             }
-            Rule::EstimatorOff => run(&x, &y, s).0,
+            Rule::EstimatorOff | Rule::SingleWindow => {
+                run(&x, &y, rule_settings(rule, clearance, fs)).class
+            }
         };
         out.push(RuleScore {
             rule,
             tally: Tally::of(&rec.truth, &series, &counted),
+            latencies: latencies(rec, &series),
         });
     }
+    let touchdown = full.map(|r| r.touchdown).unwrap_or_default();
+    let first = |v: &[bool]| v.iter().position(|&b| b);
+    let contact = first(&rec.in_contact);
+    let raised = first(&touchdown);
     RecordScore {
         family: rec.family,
         kind: rec.kind,
@@ -212,6 +286,8 @@ pub fn score_record(
         params: rec.params.clone(),
         clearance: rec.clearance,
         rules: out,
+        touchdown_delay: contact.zip(raised).map(|(c, t)| (t as f64 - c as f64) / fs),
+        false_touchdown: contact.is_none() && raised.is_some(),
     }
 }
 

@@ -8,6 +8,9 @@
 //! `--seed` picks the corpus (default: drawn from the clock, printed, so that a run can be
 //! repeated); `--records` records per family (default 24); `--quick` only the perfect
 //! installation and the installations at their maxima noise-free; `--family NAME` one family.
+//! `--latency-json FILE` also writes every established response's latency per rule for the
+//! perfect installation, with the record's clearance and pendulum period (the validation plots
+//! latency against clearance from it).
 //!
 //! `--export DIR [--snr DB]` writes the records instead, as the sensors of the perfect
 //! installation read them (noise-free, or at the SNR): one CSV per record (`time`, `x`, `y`,
@@ -38,6 +41,7 @@ struct Args {
     families: Vec<Family>,
     export: Option<String>,
     snr: Option<f64>,
+    latency_json: Option<String>,
 }
 
 fn parse() -> Result<Args, String> {
@@ -52,6 +56,7 @@ fn parse() -> Result<Args, String> {
         families: Family::ALL.to_vec(),
         export: None,
         snr: None,
+        latency_json: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -62,6 +67,7 @@ fn parse() -> Result<Args, String> {
             "--markdown" => a.markdown = Some(val()?),
             "--quick" => a.quick = true,
             "--export" => a.export = Some(val()?),
+            "--latency-json" => a.latency_json = Some(val()?),
             "--snr" => a.snr = Some(val()?.parse().map_err(|e| format!("--snr: {e}"))?),
             "--family" => {
                 let v = val()?;
@@ -100,6 +106,7 @@ fn main() {
     let conds = conditions(noise);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut md = String::new();
+    let mut pooled: Vec<Vec<RecordScore>> = vec![Vec::new(); conds.len()];
     let t0 = Instant::now();
     for &family in &args.families {
         let records: Vec<Record> = orbit_corpus::corpus(family, args.seed, args.records);
@@ -112,8 +119,16 @@ fn main() {
             t0.elapsed().as_secs_f64()
         );
         family_section(&mut md, family, &records, &conds, &scores);
+        for (p, sc) in pooled.iter_mut().zip(&scores) {
+            p.extend(sc.iter().cloned());
+        }
     }
+    latency_summary(&mut md, &conds, &pooled);
     print!("{md}");
+    if let Some(path) = &args.latency_json {
+        let json = latency_json(&conds, &pooled);
+        std::fs::write(path, json).unwrap_or_else(|e| panic!("writing {path}: {e}"));
+    }
     if let Some(path) = args.markdown {
         let head = format!(
             "Corpus seed {}, {} records per family; regenerate with \
@@ -140,12 +155,12 @@ fn family_section(
     for c in &present {
         let _ = write!(md, " {} |", c.name());
     }
-    let _ = writeln!(md, " all | estimator off | paper |");
+    let _ = writeln!(md, " all | estimator off | single window | paper |");
     let _ = write!(md, "| --- | --- |");
     for _ in &present {
         let _ = write!(md, " ---: |");
     }
-    let _ = writeln!(md, " ---: | ---: | ---: |");
+    let _ = writeln!(md, " ---: | ---: | ---: | ---: |");
     for (cond, sc) in conds.iter().zip(scores) {
         let t = total(sc, Rule::Identifier);
         let _ = write!(md, "| {} | {} |", cond.installation_name, cond.noise_name());
@@ -154,13 +169,163 @@ fn family_section(
         }
         let _ = writeln!(
             md,
-            " {} | {} | {} |",
+            " {} | {} | {} | {} |",
             pct(t.accuracy()),
             pct(total(sc, Rule::EstimatorOff).accuracy()),
+            pct(total(sc, Rule::SingleWindow).accuracy()),
             pct(total(sc, Rule::Paper).accuracy())
         );
     }
+    latency_table(md, conds, scores);
     worst(md, conds, scores);
+}
+
+/// The rules whose latency is tabled, in order.
+const TIMED: [Rule; 3] = [Rule::Identifier, Rule::SingleWindow, Rule::Paper];
+
+/// Median, 95th percentile and maximum of the found latencies, ms, and how many were never
+/// found, as table cells.
+fn latency_cells(lats: &[Option<f64>]) -> String {
+    let mut found: Vec<f64> = lats.iter().flatten().copied().collect();
+    let never = lats.len() - found.len();
+    if found.is_empty() {
+        return format!("— | — | — | {never}");
+    }
+    found.sort_by(f64::total_cmp);
+    let q = |p: f64| found[((p * (found.len() - 1) as f64).round() as usize).min(found.len() - 1)];
+    format!(
+        "{:.0} | {:.0} | {:.0} | {never}",
+        1e3 * q(0.5),
+        1e3 * q(0.95),
+        1e3 * found[found.len() - 1]
+    )
+}
+
+/// Every established response's latency under `rule` over some record scores.
+fn pooled_latencies(scores: &[RecordScore], rule: Rule) -> Vec<Option<f64>> {
+    scores
+        .iter()
+        .filter_map(|s| s.rule(rule))
+        .flat_map(|r| r.latencies.iter().copied())
+        .collect()
+}
+
+/// The touchdown cells: median and largest delay from the first contact, ms, and the false
+/// touchdowns (records that never touch).
+fn touchdown_cells(scores: &[RecordScore]) -> String {
+    let mut d: Vec<f64> = scores.iter().filter_map(|s| s.touchdown_delay).collect();
+    let false_td = scores.iter().filter(|s| s.false_touchdown).count();
+    if d.is_empty() {
+        return format!("— | — | {false_td}");
+    }
+    d.sort_by(f64::total_cmp);
+    format!(
+        "{:.1} | {:.1} | {false_td}",
+        1e3 * d[d.len() / 2],
+        1e3 * d[d.len() - 1]
+    )
+}
+
+/// The latency table of a family: per noise level of the perfect installation and over
+/// every condition.
+fn latency_table(md: &mut String, conds: &[Condition], scores: &[Vec<RecordScore>]) {
+    let _ = writeln!(
+        md,
+        "\nLatency (ms; held for {:.0} ms) of the established responses, and `touchdown` after \
+         the first contact (ms):\n",
+        1e3 * corpus_eval::HOLD
+    );
+    let _ = write!(md, "| installation | noise | responses |");
+    for r in TIMED {
+        let n = r.name();
+        let _ = write!(md, " {n} median | {n} p95 | {n} max | {n} not found |");
+    }
+    let _ = writeln!(md, " touchdown median | touchdown max | false touchdowns |");
+    let _ = writeln!(md, "|{}", " --- |".repeat(3 + 4 * TIMED.len() + 3));
+    let mut rows: Vec<(String, String, Vec<RecordScore>)> = conds
+        .iter()
+        .zip(scores)
+        .filter(|(c, _)| c.installation_name == "perfect")
+        .map(|(c, s)| (c.installation_name.to_string(), c.noise_name(), s.clone()))
+        .collect();
+    rows.push((
+        "every condition".into(),
+        "all".into(),
+        scores.iter().flatten().cloned().collect(),
+    ));
+    for (inst, noise, sc) in rows {
+        let n = pooled_latencies(&sc, Rule::Identifier).len();
+        let _ = write!(md, "| {inst} | {noise} | {n} |");
+        for r in TIMED {
+            let _ = write!(md, " {} |", latency_cells(&pooled_latencies(&sc, r)));
+        }
+        let _ = writeln!(md, " {} |", touchdown_cells(&sc));
+    }
+}
+
+/// The latency over every family (perfect installation, each noise level, and every
+/// condition), with the share of responses found within one pendulum period + 30 ms.
+fn latency_summary(md: &mut String, conds: &[Condition], pooled: &[Vec<RecordScore>]) {
+    let _ = writeln!(md, "### Latency over every family\n");
+    latency_table(md, conds, pooled);
+    let _ = writeln!(
+        md,
+        "\nShare of the established responses found within one pendulum period + 30 ms of \
+         their start (perfect installation, every noise level):\n"
+    );
+    let _ = writeln!(md, "| rule | within | of |");
+    let _ = writeln!(md, "| --- | ---: | ---: |");
+    for rule in TIMED {
+        let (mut within, mut all) = (0usize, 0usize);
+        for (c, sc) in conds.iter().zip(pooled) {
+            if c.installation_name != "perfect" {
+                continue;
+            }
+            for s in sc {
+                let period = 1.0 / orbit_corpus::pendulum_frequency(s.clearance);
+                for l in s.rule(rule).map(|r| r.latencies.as_slice()).unwrap_or(&[]) {
+                    all += 1;
+                    within += usize::from(l.is_some_and(|l| l <= period + 0.03));
+                }
+            }
+        }
+        let _ = writeln!(
+            md,
+            "| {} | {} | {all} |",
+            rule.name(),
+            pct((all > 0).then(|| within as f64 / all as f64))
+        );
+    }
+    let _ = writeln!(md);
+}
+
+/// Every established response's latency per rule for the perfect installation, JSON.
+fn latency_json(conds: &[Condition], pooled: &[Vec<RecordScore>]) -> String {
+    let mut out = Vec::new();
+    for (c, sc) in conds.iter().zip(pooled) {
+        if c.installation_name != "perfect" {
+            continue;
+        }
+        for s in sc {
+            let mut rules = serde_json::Map::new();
+            for rule in TIMED {
+                if let Some(r) = s.rule(rule) {
+                    rules.insert(rule.name().into(), serde_json::json!(r.latencies));
+                }
+            }
+            out.push(serde_json::json!({
+                "family": s.family.name(),
+                "kind": s.kind,
+                "seed": s.seed,
+                "clearance": s.clearance,
+                "pendulum_period": 1.0 / orbit_corpus::pendulum_frequency(s.clearance),
+                "noise": c.noise_name(),
+                "latency": rules,
+                "touchdown_delay": s.touchdown_delay,
+            }));
+        }
+    }
+    serde_json::to_string_pretty(&out).expect("plain values")
 }
 
 /// The worst 5 % of (record, condition) pairs by the identifier's accuracy, at least three.

@@ -100,3 +100,77 @@ fn every_family_is_identified_above_its_floors() {
     }
     assert!(failures.is_empty(), "below the floors: {failures:#?}");
 }
+
+/// The latency of every established response (the hold definition, `corpus_eval::HOLD`) on the
+/// same fixed-seed sample, perfect installation noise-free and at 10 dB: per family, the
+/// median and the number of responses never found, against ceilings a little above what was
+/// measured when they were set, so that a slower identifier fails; and no `touchdown` on a
+/// record that never touches. The single-window path is printed beside it.
+#[test]
+fn every_family_is_identified_within_its_latency_ceilings() {
+    // (family, median ceiling s, most responses never found), noise-free and at 10 dB.
+    let ceilings = |family: Family| -> [(f64, usize); 2] {
+        match family {
+            Family::Pendulum => [(0.025, 0), (0.03, 0)],
+            Family::FullRub => [(0.01, 0), (0.035, 0)],
+            Family::Levitated => [(0.0, 0), (0.0, 0)],
+            Family::Transition => [(0.025, 0), (0.015, 0)],
+            Family::Impact => [(0.01, 1), (0.045, 3)],
+            Family::Plant => [(0.01, 3), (0.01, 5)],
+        }
+    };
+    let mut failures = Vec::new();
+    for family in Family::ALL {
+        let records = orbit_corpus::corpus(family, SEED, RECORDS);
+        for (snr, (ceiling, never_most)) in [None, Some(10.0)].into_iter().zip(ceilings(family)) {
+            let cond = Condition {
+                installation_name: "perfect",
+                installation: Installation::PERFECT,
+                snr_db: snr,
+            };
+            let (mut ident, mut single) = (Vec::new(), Vec::new());
+            for (r, rec) in records.iter().enumerate() {
+                let s = score_record(
+                    rec,
+                    &cond,
+                    500 + r as u64,
+                    &[Rule::Identifier, Rule::SingleWindow],
+                );
+                if s.false_touchdown {
+                    failures.push(format!("{} / seed {}: a false touchdown", s.kind, s.seed));
+                }
+                ident.extend(s.rule(Rule::Identifier).unwrap().latencies.iter().copied());
+                single.extend(
+                    s.rule(Rule::SingleWindow)
+                        .unwrap()
+                        .latencies
+                        .iter()
+                        .copied(),
+                );
+            }
+            let median = |l: &[Option<f64>]| {
+                let mut f: Vec<f64> = l.iter().flatten().copied().collect();
+                f.sort_by(f64::total_cmp);
+                f.get(f.len() / 2).copied()
+            };
+            let never = ident.iter().filter(|l| l.is_none()).count();
+            println!(
+                "{:<10} {:<10} {} responses: median {:?} ms (ceiling {:.0} ms), {never} never found \
+                 (at most {never_most}); single window median {:?} ms",
+                family.name(),
+                cond.noise_name(),
+                ident.len(),
+                median(&ident).map(|m| (1e3 * m).round()),
+                1e3 * ceiling,
+                median(&single).map(|m| (1e3 * m).round()),
+            );
+            if median(&ident).is_some_and(|m| m > ceiling) || never > never_most {
+                failures.push(format!("{} / {}", family.name(), cond.noise_name()));
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "above the latency ceilings: {failures:#?}"
+    );
+}

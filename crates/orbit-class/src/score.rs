@@ -101,6 +101,59 @@ pub struct Response {
     pub latency: Latency,
 }
 
+/// The latency of one response of the truth by the hold definition (see [`held_latencies`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldResponse {
+    /// The response the truth shows over the stretch.
+    pub class: OrbitClass,
+    /// Where the stretch begins \[s\]: the first sample, a drop or a change of the response.
+    pub from: f64,
+    /// From `from` to the first sample after which the identified class equals the response
+    /// for `hold` seconds \[s\]; None when that never happens within the stretch.
+    pub latency: Option<f64>,
+}
+
+/// The latency of every established response of the truth by the hold definition: from the
+/// start of its stretch to the first sample after which the identified class equals the
+/// response and goes on equalling it for `hold` seconds, within the stretch. A stretch counts
+/// as established when it lasts at least `2 · hold`; stretches of no touchdown are left out.
+/// Linear in the number of samples.
+pub fn held_latencies(
+    time: &[f64],
+    truth: &[OrbitClass],
+    class: &[OrbitClass],
+    hold: f64,
+) -> Vec<HeldResponse> {
+    assert_eq!(time.len(), truth.len(), "time and truth differ in length");
+    assert_eq!(time.len(), class.len(), "time and class differ in length");
+    let mut out = Vec::new();
+    for s in stretches(truth) {
+        let response = truth[s.start];
+        if response == OrbitClass::NoTouchdown || time[s.end - 1] - time[s.start] < 2.0 * hold {
+            continue;
+        }
+        let mut right_since = None;
+        let mut latency = None;
+        for k in s.clone() {
+            if class[k] != response {
+                right_since = None;
+                continue;
+            }
+            let since = *right_since.get_or_insert(k);
+            if time[k] - time[since] >= hold {
+                latency = Some(time[since] - time[s.start]);
+                break;
+            }
+        }
+        out.push(HeldResponse {
+            class: response,
+            from: time[s.start],
+            latency,
+        });
+    }
+    out
+}
+
 /// The latency of every response of the truth, in order (stretches of no touchdown are left
 /// out). A stretch lasting at least two analysis windows (`2 · window` \[s\] from its first to
 /// its last sample) is an established response: its latency runs from its origin (see
@@ -265,5 +318,32 @@ mod tests {
         let r = latencies(&t, &truth, &class, 0.05);
         assert_eq!((r[0].from, r[0].latency), (0.0, Latency::Never));
         assert_eq!((r[1].from, r[1].latency), (t[20], Latency::After(0.0)));
+    }
+
+    /// The hold definition: the first sample after which the class stays right for the hold,
+    /// flicker before it restarting the count; short stretches and no touchdown left out.
+    #[test]
+    fn a_held_latency_waits_for_the_hold() {
+        let dt = 0.01;
+        // Bouncing from sample 3 (30 ms), reported at 5, lost at 8, right from 10 to the end.
+        let mut truth = vec![N; 3];
+        truth.extend([B; 17]);
+        let mut class = vec![N; 5];
+        class.extend([B; 3]);
+        class.extend([P; 2]);
+        class.extend([B; 10]);
+        let t = times(truth.len(), dt);
+        let r = held_latencies(&t, &truth, &class, 0.05);
+        assert_eq!(r.len(), 1);
+        assert_eq!(r[0].class, B);
+        assert!((r[0].from - t[3]).abs() < 1e-12);
+        assert!((r[0].latency.unwrap() - (t[10] - t[3])).abs() < 1e-12);
+        // Never right for the hold within the stretch: never found.
+        let class: Vec<_> = (0..20).map(|k| if k % 4 == 0 { P } else { B }).collect();
+        let r = held_latencies(&t, &truth, &class, 0.05);
+        assert_eq!(r[0].latency, None);
+        // A stretch shorter than two holds is not established.
+        let r = held_latencies(&t, &truth, &class, 0.1);
+        assert!(r.is_empty());
     }
 }

@@ -13,7 +13,12 @@
 //! 3. [`cues`]: every cue the classification reads, against the bore and noise corrected.
 //! 4. [`classify`](mod@classify): the class, its confidence and the full-rub score from the
 //!    cues and the settings alone, and the paper's rule on the same window.
-//! 5. [`debounce`]: the class reported.
+//! 5. [`debounce`]: the class of the analyses.
+//!
+//! Beside the analyses, every sample feeds the short analyses of [`early`]: contact against
+//! the bore, the `touchdown` flag, and the classes whose physical evidence is short (a full
+//! rub over the top of the bore, repeated impacts, a swing that has lasted half a pendulum
+//! period). The reported class combines the two after every sample ([`Detector::push`]).
 
 use orbit_class::OrbitClass;
 use serde::{Deserialize, Serialize};
@@ -25,6 +30,7 @@ mod blocks;
 mod classify;
 mod cues;
 mod debounce;
+mod early;
 mod geometry;
 mod noise;
 mod snapshot;
@@ -34,6 +40,7 @@ use blocks::Blocks;
 use classify::{Verdict, classify, fast_floor, paper_class};
 use cues::Cues;
 use debounce::Debounce;
+use early::Early;
 use geometry::{RESCAN_MOVE, learning_mode, texture, window_circle};
 pub use snapshot::SNAPSHOT_FORMAT;
 use spectra::{SensorErrors, Spectra, SpectralCues};
@@ -45,8 +52,16 @@ pub const MAX_ABS_RATIO: f64 = 1e6;
 /// The latest result of the detector.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Decision {
-    /// The reported class, debounced by `hysteresis`. `NoTouchdown` until ready.
+    /// The reported class: the short analyses' where their evidence holds (see
+    /// [`early`](Self::early)), else the analyses' class debounced by `hysteresis`.
+    /// `NoTouchdown` until the first contact or the first analysis.
     pub class: OrbitClass,
+    /// True from the first contact with the estimated bore (within the short analyses'
+    /// averaging, one sample noise-free) until a whole analysis window has passed without
+    /// contact.
+    pub touchdown: bool,
+    /// True when `class` comes from the short analyses rather than from the analysis window.
+    pub early: bool,
     /// The class of the latest analysis alone (full identifier, not debounced).
     pub raw_class: OrbitClass,
     /// The class by the paper's rule alone on the same window: uncorrected mean radius,
@@ -103,6 +118,8 @@ impl Default for Decision {
     fn default() -> Self {
         Decision {
             class: OrbitClass::NoTouchdown,
+            touchdown: false,
+            early: false,
             raw_class: OrbitClass::NoTouchdown,
             paper_class: OrbitClass::NoTouchdown,
             mean_radius_ratio: 0.0,
@@ -180,13 +197,19 @@ pub struct State {
     /// The bore-geometry estimate.
     bore: BoreState,
     debounce: Debounce,
+    /// The analyses' class after the debounce, and its confidence.
+    window_class: OrbitClass,
+    window_confidence: f64,
+    /// The short analyses.
+    early: Early,
     decision: Decision,
     samples: u64,
     rejected: u64,
 }
 
 impl State {
-    fn new(len: usize, hop: usize) -> State {
+    fn new(s: &Settings) -> State {
+        let (len, hop) = (s.window_len, s.hop);
         State {
             xs: vec![0.0; len],
             ys: vec![0.0; len],
@@ -200,6 +223,9 @@ impl State {
             blocks: Blocks::new(len, hop),
             bore: BoreState::default(),
             debounce: Debounce::default(),
+            window_class: OrbitClass::NoTouchdown,
+            window_confidence: 0.0,
+            early: Early::new(s),
             decision: Decision::default(),
             samples: 0,
             rejected: 0,
@@ -226,7 +252,8 @@ impl State {
         if self.xs.iter().chain(&self.ys).any(|v| !v.is_finite()) {
             return Err("non-finite sample in the window".into());
         }
-        self.blocks.check(l, s.hop)
+        self.blocks.check(l, s.hop)?;
+        self.early.check(s)
     }
 }
 
@@ -274,7 +301,7 @@ impl Detector {
     /// Nothing allocates after this.
     pub fn new(settings: Settings) -> Result<Detector, SettingsError> {
         settings.validate()?;
-        let mut state = State::new(settings.window_len, settings.hop);
+        let mut state = State::new(&settings);
         state.decision.bore = state.bore.estimate(settings.clearance);
         let engine = Engine::new(&settings);
         Ok(Detector {
@@ -353,6 +380,9 @@ impl Detector {
         st.blocks.reset();
         st.bore.reset();
         st.debounce = Debounce::default();
+        st.window_class = OrbitClass::NoTouchdown;
+        st.window_confidence = 0.0;
+        st.early.reset();
         st.decision = Decision::default();
         st.decision.bore = st.bore.estimate(self.settings.clearance);
         st.samples = 0;
@@ -401,6 +431,7 @@ impl Detector {
             st.fresh_count = 0;
         }
         st.blocks.add_sample();
+        st.early.push(x, y, &st.bore, &self.settings);
         st.head = if h + 1 == l { 0 } else { h + 1 };
         st.samples += 1;
         st.since += 1;
@@ -409,7 +440,56 @@ impl Detector {
             st.pending = true;
             self.start_analysis();
         }
+        self.combine();
         finished
+    }
+
+    /// The reported class after every sample. The short analyses decide what the analyses
+    /// have not seen yet: a strong verdict (a full rub over the top, repeated impacts) until a
+    /// window and the debounce have passed over all of its evidence; a weak one (the onset of
+    /// contact, a swing of half a period) only while no analysis has seen the touchdown (none
+    /// yet, or its class is still "no touchdown"). Otherwise the analyses' debounced class.
+    fn combine(&mut self) {
+        let s = &self.settings;
+        let st = &mut self.state;
+        let d = &mut st.decision;
+        d.touchdown = st.early.touchdown();
+        let verdict = if s.early_decision {
+            st.early.verdict(s)
+        } else {
+            None
+        };
+        let unseen = !d.ready || st.window_class == OrbitClass::NoTouchdown;
+        // Flights are depths below the wall: they need a wall learnt from contact (or the
+        // prior taken as it is, with the estimator off). A whirl's travel needs no geometry.
+        let wall_known = d.bore.valid || !s.bore_estimation;
+        // Against analyses that see bouncing, a full rub must show a second turn: a journal
+        // thrown round the bore can stay near the wall for one.
+        let sustained = |v: &early::EarlyVerdict| {
+            st.window_class != OrbitClass::RubBouncing || v.travel >= 2 * early::FULL_RUB_OCTANTS
+        };
+        let seen_after = (s.window_len + s.hysteresis as usize * s.hop) as u64;
+        (d.class, d.confidence, d.early) = match verdict {
+            Some(v)
+                if unseen
+                    || (v.strong
+                        && v.age < seen_after
+                        && if v.class == OrbitClass::FullRub {
+                            sustained(&v)
+                        } else {
+                            wall_known
+                        }) =>
+            {
+                let agree = d.ready && v.class == st.window_class;
+                let conf = if agree {
+                    v.confidence.max(st.window_confidence)
+                } else {
+                    v.confidence
+                };
+                (v.class, conf, true)
+            }
+            _ => (st.window_class, st.window_confidence, false),
+        };
     }
 
     /// True between the two halves of an analysis (the FFT is done, the decision update runs
@@ -461,12 +541,25 @@ impl Detector {
         let slow = 0.5 * fast_floor(s) * s.clearance;
         let slow_swing =
             spec.swinging && spec.fast_motion <= slow && spec.fast_motion_limit <= slow;
+        let before = self.state.bore.estimate(1.0);
         let texture = self.update_geometry(errors, spec.coherent(), slow_swing);
+        let after = self.state.bore.estimate(1.0);
+        let moved = (after.centre_x - before.centre_x).hypot(after.centre_y - before.centre_y)
+            + (after.radius - before.radius).abs();
+        if moved > early::GEOMETRY_MOVE || after.valid != before.valid {
+            // Flights measured against the old wall are not flights against the new one.
+            self.state.early.forget_impacts();
+        }
         let s = &self.settings;
         let cues = Cues::measure(&self.state, s, &spec, errors, texture);
         let verdict = classify(&cues, s);
         let paper = paper_class(&cues, s);
         self.report(verdict, paper, &cues, &spec, errors);
+        let st = &mut self.state;
+        st.early
+            .set_window_noise(spec.noise_variance, &self.settings);
+        st.early.retune(&self.settings, st.bore.radius());
+        self.combine();
     }
 
     /// The geometry stage: closes the block of the samples taken since the last analysis and
@@ -542,10 +635,10 @@ impl Detector {
         let raw = verdict.class;
         d.ready = true;
         // The first analysis sets the class: there is no established class to protect yet.
-        d.class = if d.analyses == 0 {
+        st.window_class = if d.analyses == 0 {
             raw
         } else {
-            st.debounce.update(d.class, raw, s.hysteresis)
+            st.debounce.update(st.window_class, raw, s.hysteresis)
         };
         d.raw_class = raw;
         d.paper_class = paper;
@@ -567,7 +660,12 @@ impl Detector {
         d.runout = errors.runout * c;
         d.bore = st.bore.estimate(c);
         let conf = verdict.confidence;
-        d.confidence = if raw == d.class { conf } else { 1.0 - conf }.clamp(0.0, 1.0);
+        st.window_confidence = if raw == st.window_class {
+            conf
+        } else {
+            1.0 - conf
+        }
+        .clamp(0.0, 1.0);
         d.analyses += 1;
     }
 }

@@ -86,9 +86,22 @@
 //! reported [`Decision::confidence`] is that value when the latest analysis agrees with the
 //! reported class and one minus it when it does not (the debounce is holding the class).
 //!
-//! Debounce: the reported class changes only when a new class wins `hysteresis` consecutive
-//! analyses (the first class too, starting from "no touchdown"). Latency from a change to the
-//! report: about `window_len + (hysteresis − 1)·hop` samples (7/6 of a window at the defaults).
+//! Debounce: the analyses' class changes only when a new class wins `hysteresis` consecutive
+//! analyses (the first analysis sets it). Latency from a change to that class: about
+//! `window_len + (hysteresis − 1)·hop` samples (7/6 of a window at the defaults).
+//!
+//! # Early decisions
+//!
+//! Every sample also feeds short analyses (docs/model.md, "Early decisions"): the squared
+//! radius against the bore, averaged over as few samples as the noise allows, tells contact
+//! and flights; the direction is followed in octants. [`Decision::touchdown`] is true from the
+//! first contact until a whole window without one. They decide what needs less than a window:
+//! a full rub once the contact has travelled 315° at the wall in one contact run (over the top
+//! of the bore), bouncing at two impacts within a pendulum period (once the wall is learnt), and —
+//! only while no analysis has seen the touchdown — bouncing at the first contact and a
+//! pendulum after half a period of sustained contact. The reported class is theirs while the
+//! analyses cannot have seen their evidence, the analyses' otherwise
+//! ([`Decision::early`] says which); `early_decision = false` restores the single-window path.
 //!
 //! # Defaults and their derivation
 //!
@@ -130,8 +143,10 @@
 //! * Bouncing hidden by a soft support (mean radius ≥ `contact_ratio`) is caught only through
 //!   the shortfall; its noise correction `σ̂/√(2π)` is 0.09 c at SNR 10 dB, so flights that
 //!   average less than that (shallow, short hops) are then taken as permanent contact.
-//! * Every class change is seen about one window late (7/6 of a window with the debounce);
-//!   short episodes (a few separations at the onset of a whip) are averaged away.
+//! * A change the short analyses cannot see (bouncing settling into a swing, flights shallower
+//!   than 22.5 % of the clearance) is reported about one window late (7/6 of a window with
+//!   the debounce); short episodes (a few separations at the onset of a whip) are averaged
+//!   away.
 //!
 //! # Samples that are not numbers
 //!
@@ -141,7 +156,8 @@
 //!
 //! # Real time
 //!
-//! [`Detector::new`] allocates everything (window, FFT plan, scratch, spectra); `push`,
+//! [`Detector::new`] allocates everything (window, FFT plan, scratch, spectra, the short
+//! analyses' ring); `push`,
 //! `flush`, `decision` and `reset` never allocate. An ordinary push costs a few tens of
 //! nanoseconds. To bound the worst case, an analysis is split over two pushes: the hop push
 //! copies the window and runs the FFT; the next push evaluates the spectra, the cues and the

@@ -155,6 +155,12 @@ pub struct Settings {
     /// `clearance`. Default 0.3: clearance tolerance, wear and thermal growth of ±10–20 %, and
     /// sensor zero offsets of 5–15 % of the clearance, with margin.
     pub bore_tolerance: f64,
+    /// Whether the short analyses may report a class before the analysis window confirms it
+    /// (see `docs/model.md`, "Early decisions"). Default true. Off, the reported class is the
+    /// analyses' alone, one window and the debounce after a change (the identifier as it was
+    /// before the short analyses, kept for comparison); the `touchdown` flag is computed
+    /// either way.
+    pub early_decision: bool,
 }
 
 /// A setting that breaks a relation with others: which one, the value that arrived, what was
@@ -230,6 +236,7 @@ impl Settings {
             hysteresis: 2,
             bore_estimation: true,
             bore_tolerance: 0.3,
+            early_decision: true,
         }
         .with_window_len(window_len)
     }

@@ -8,11 +8,15 @@
 //! own, so it changes late) to one analysis window after it (the identifier cannot report a
 //! response before a window of it has been seen). The scores are those of docs/validation.md
 //! (`orbit_class::score`); in the perfect installation every established response must also
-//! be reported before it ends (its latency is printed).
+//! be reported before it ends (its latency is printed), found by the hold definition within
+//! its ceiling ([`held_ceiling`]), and `touchdown` must rise within 1 ms of the plant's first
+//! contact. The share after the first window is printed without a floor: the truth changes
+//! one truth window late, so an identifier that reports a change sooner is counted wrong on
+//! the samples between.
 
 use fixtures::scenarios;
 use orbit_class::OrbitClass;
-use orbit_class::score::{self, Latency, Response};
+use orbit_class::score::{self, HeldResponse, Latency, Response};
 use orbit_id::{Detector, Settings};
 use rotor_dynamics::{Plant, PlantParams};
 
@@ -23,7 +27,16 @@ struct Score {
     outside_transitions: f64,
     /// Every response of the truth with its latency (docs/validation.md).
     responses: Vec<Response>,
+    /// Every established response with its latency by the hold definition
+    /// (`score::held_latencies`, held for [`HOLD`]).
+    held: Vec<HeldResponse>,
+    /// Time from the plant's first contact to the identifier's `touchdown`, s; None when
+    /// either never happens.
+    touchdown_delay: Option<f64>,
 }
+
+/// How long the class must stay right for a response to count as found, s.
+const HOLD: f64 = 0.05;
 
 fn score(name: &str) -> Score {
     let sc = scenarios::by_name(name).expect("scenario exists");
@@ -41,12 +54,19 @@ fn score_installed(name: &str, params: &PlantParams, clearance_factor: f64) -> S
     let mut det = Detector::new(settings).unwrap();
     let n = (sc.stop_time * FS).round() as usize;
     let mut trace = Vec::with_capacity(n);
+    let (mut contact_at, mut touchdown_at) = (None, None);
     for k in 1..=n {
         let t = k as f64 / FS;
         plant.advance_to(t).unwrap();
         let o = plant.outputs();
         det.push(o.x, o.y);
         trace.push((t, o.orbit_truth, det.decision().class));
+        if o.in_contact && contact_at.is_none() {
+            contact_at = Some(t);
+        }
+        if det.decision().touchdown && touchdown_at.is_none() {
+            touchdown_at = Some(t);
+        }
     }
     let time: Vec<f64> = trace.iter().map(|s| s.0).collect();
     let truth: Vec<OrbitClass> = trace.iter().map(|s| s.1).collect();
@@ -58,6 +78,21 @@ fn score_installed(name: &str, params: &PlantParams, clearance_factor: f64) -> S
         after_first_window: score::accuracy(&truth, &class, &score::after_warmup(&time, window)),
         outside_transitions: score::accuracy(&truth, &class, &away),
         responses: score::latencies(&time, &truth, &class, window),
+        held: score::held_latencies(&time, &truth, &class, HOLD),
+        touchdown_delay: contact_at.zip(touchdown_at).map(|(c, t)| t - c),
+    }
+}
+
+/// The longest held latency accepted for a response, s. The first response after the drop is
+/// decided by the short analyses (the first contact is an impact, a full rub shows in its
+/// travel): 30 ms, except on micro_bouncing, whose flights of micrometres only the window's
+/// spectrum sees. A later response (bouncing settling into a swing, a whirl) may wait for the
+/// window: one window + 30 ms.
+fn held_ceiling(name: &str, first: bool, window: f64) -> f64 {
+    if first && name != "micro_bouncing" {
+        0.03
+    } else {
+        window + 0.03
     }
 }
 
@@ -75,20 +110,39 @@ fn every_reference_scenario_agrees_with_the_truth() {
                 Latency::After(l) => format!("{} after {:.0} ms", r.class.name(), 1e3 * l),
             })
             .collect();
+        let held: Vec<String> = s
+            .held
+            .iter()
+            .map(|r| match r.latency {
+                None => format!("{} not found", r.class.name()),
+                Some(l) => format!("{} {:.0} ms", r.class.name(), 1e3 * l),
+            })
+            .collect();
         println!(
-            "{name}: {:.1} % after the first window, {:.1} % away from truth changes; {}",
+            "{name}: {:.1} % after the first window, {:.1} % away from truth changes; {}; \
+             held for 50 ms: {}; touchdown {:?} ms after the first contact",
             100.0 * s.after_first_window,
             100.0 * s.outside_transitions,
-            latencies.join(", ")
+            latencies.join(", "),
+            held.join(", "),
+            s.touchdown_delay.map(|d| (1e4 * d).round() / 10.0)
         );
+        let sc = scenarios::by_name(&name).unwrap();
+        let window = Settings::derived(sc.identifier_clearance, FS).window_len as f64 / FS;
         let missed = s.responses.iter().any(|r| r.latency == Latency::Never);
-        if s.outside_transitions < 0.99 || s.after_first_window < 0.90 || missed {
+        let slow = s.held.iter().enumerate().any(|(i, r)| {
+            r.latency
+                .is_none_or(|l| l > held_ceiling(&name, i == 0, window))
+        });
+        let late = s.touchdown_delay.is_none_or(|d| d.abs() > 1e-3);
+        if s.outside_transitions < 0.99 || missed || slow || late {
             failures.push(name);
         }
     }
     assert!(
         failures.is_empty(),
-        "below the floors or a response never reported: {failures:?}"
+        "below the floors, a response never reported or found later than its ceiling, or \
+         touchdown more than 1 ms from the first contact: {failures:?}"
     );
 }
 

@@ -9,7 +9,10 @@ what-if studies and the demo.
   two analysis windows or more;
 - latency: for every established response, the time from its start (from the drop for the
   first one) to the instant after which the identified class equals it until the stretch
-  ends; the studies' `first_time` is the simpler first instant a condition holds.
+  ends; the studies' `first_time` is the simpler first instant a condition holds;
+- held latency: for every stretch lasting two holds or more, the time from its start to the
+  first instant after which the identified class equals it for `hold` seconds (the definition
+  of `orbit_class::score::held_latencies`, used for the corpus too).
 """
 from __future__ import annotations
 
@@ -105,3 +108,37 @@ def first_time(t: np.ndarray, condition: np.ndarray) -> float:
     """The first communication point at which `condition` holds (NaN: never)."""
     hit = np.flatnonzero(condition)
     return float(t[hit[0]]) if hit.size else math.nan
+
+
+HOLD = 0.05
+"""How long the class must stay right for a response to count as found by the held latency [s]."""
+
+
+def held_latencies(t: np.ndarray, truth: np.ndarray, ident: np.ndarray, hold: float = HOLD) -> list:
+    """(start, truth class, latency or None) of every stretch of the truth other than no
+    touchdown lasting at least two holds: from its start to the first point after which the
+    identified class equals it for `hold` seconds within the stretch (None: never)."""
+    out = []
+    for s, e in zip(*stretches(truth)):
+        k = int(truth[s])
+        if k == 0 or t[e - 1] - t[s] < 2 * hold:
+            continue
+        found, since = None, None
+        for i in range(s, e):
+            if ident[i] != k:
+                since = None
+                continue
+            if since is None:
+                since = i
+            if t[i] - t[since] >= hold:
+                found = float(t[since] - t[s])
+                break
+        out.append((float(t[s]), k, found))
+    return out
+
+
+def first_delay(t: np.ndarray, cause: np.ndarray, effect: np.ndarray):
+    """Time from the first point where `cause` holds to the first where `effect` does [s]; None
+    when either never does."""
+    a, b = np.flatnonzero(cause), np.flatnonzero(effect)
+    return float(t[b[0]] - t[a[0]]) if len(a) and len(b) else None

@@ -11,7 +11,7 @@ use super::{Detector, State};
 use crate::settings::Settings;
 
 /// Serialisation format version of [`Detector`].
-pub const SNAPSHOT_FORMAT: u32 = 4;
+pub const SNAPSHOT_FORMAT: u32 = 5;
 
 #[derive(Serialize)]
 struct SnapshotRef<'a> {

@@ -143,3 +143,27 @@ def robustness(names, rsnrs, conds, cell, figs: Path):
     legend_ax.legend(handles=h, loc="center", fontsize=9, frameon=False)
     fig.suptitle(f"accuracy against the direction of a {OFFSET:g} c sensor zero offset")
     save(fig, figs / "robustness_offset.png", 110)
+
+
+def latency_clearance(corpus_latency: list, figs: Path):
+    """latency_clearance.png: the latency of every established response of the orbit corpus
+    (perfect installation, every noise level) against the clearance, per rule, with one
+    pendulum period + 30 ms for reference."""
+    rules = [("identifier", "o", 14), ("single window", "s", 10), ("paper", "^", 10)]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for rule, marker, size in rules:
+        c, l, miss = [], [], []
+        for r in corpus_latency:
+            for v in r["latency"].get(rule, []):
+                (l.append(v), c.append(r["clearance"])) if v is not None else miss.append(r["clearance"])
+        ax.scatter(1e3 * np.array(c), 1e3 * np.array(l), s=size, marker=marker, alpha=0.5,
+                   label=f"{rule} ({len(miss)} never found)")
+    cs = np.geomspace(1e-4, 1e-3, 50)
+    ax.plot(1e3 * cs, 1e3 * (2 * np.pi * np.sqrt(cs / 9.80665) + 0.03), "k--", lw=1,
+            label="one pendulum period + 30 ms")
+    ax.set_xscale("log")
+    ax.set_xlabel("clearance [mm]")
+    ax.set_ylabel("latency [ms] (held 50 ms)")
+    ax.set_title("Orbit corpus: latency of each established response", fontsize=9)
+    ax.legend(fontsize=7)
+    save(fig, figs / "latency_clearance.png", 110)

@@ -138,6 +138,7 @@ def main(argv: list[str] | None = None) -> int:
     if legacy:
         if robust:
             md += rob_md
+        md += report.latency_section(results, names, snrs, seeds, figs, summary)
         md += report.corpus_section()
         md += report.compute_cost()
     doc = a.out / "validation.md"

@@ -12,6 +12,7 @@ import numpy as np
 from ..paths import ROOT
 from ..plots import validation as plots
 from ..scenarios import noise_std_for_snr
+from .. import scoring
 from ..scoring import CLASS_NAMES, established, latency_ratio
 from .conditions import (CLASSIFIERS, COMBINED_GAINS, CONDITIONS, GROUPS, OFFSET, ROBUST_SEED, RUNOUT, STEP,
                          floor_for, snr_key, snr_label)
@@ -207,6 +208,66 @@ def legacy_section(a, results, names, entries, grace, snrs, seeds, figs, limits,
     summary["latency"] = {n: lats for n, *_, lats in rows_clean}
     return md
 
+
+
+def latency_section(results, names, snrs, seeds, figs, summary):
+    """The 'Latency' section: per scenario (noise-free, perfect installation) the held latency
+    of every response by the identifier, its single-window path and the paper's rule, and the
+    `touchdown` delay; the same over every run; and the corpus's latency against the
+    clearance (docs/validation/corpus_latency.json, written by corpus-eval)."""
+    from .runs import TIMED
+
+    def ms(v):
+        return "never" if v is None else f"{1e3 * v:.0f}"
+
+    md = ["## Latency", "",
+          f"Held latency: from the start of a response of the truth (the drop, or a change) to the "
+          f"first point after which the reported class equals it for {1e3 * scoring.HOLD:.0f} ms "
+          "(`held_latencies`, responses lasting at least twice that). The identifier as shipped, "
+          "its single-window path (`early_decision = false`, the class of the analysis window "
+          "alone) and the paper's rule on the same window; `touchdown` is timed from the plant's "
+          "first contact (penetration > 0).", "",
+          "| scenario | response (from) | identifier ms | single window ms | paper ms | touchdown ms |",
+          "| --- | --- | ---: | ---: | ---: | ---: |"]
+    for n in names:
+        r = results[(n, "ideal", None, 1)]
+        rows = zip(*(r["held"][name] for name, _ in TIMED))
+        td = r["touchdown_delay"]
+        for k, row in enumerate(rows):
+            start, cls = row[0][0], row[0][1]
+            md.append(f"| {n if k == 0 else ''} | {CLASS_NAMES[cls]} ({start:.3f} s) | "
+                      + " | ".join(ms(x[2]) for x in row)
+                      + f" | {'' if k else ('—' if td is None else f'{1e3 * td:.1f}')} |")
+    pooled = {name: [l for v in results.values() for (_, _, l) in v["held"][name]] for name, _ in TIMED}
+    tds = [v["touchdown_delay"] for v in results.values() if v["touchdown_delay"] is not None]
+    md += ["", f"Over every run of this study ({len(results)} runs: noise levels, seeds and installations):", "",
+           "| rule | responses | median ms | p95 ms | max ms | never found |",
+           "| --- | ---: | ---: | ---: | ---: | ---: |"]
+    stats = {}
+    for name, _ in TIMED:
+        found = np.array([l for l in pooled[name] if l is not None])
+        never = sum(l is None for l in pooled[name])
+        st = ({"median": float(np.median(found)), "p95": float(np.percentile(found, 95)),
+               "max": float(found.max())} if len(found) else {})
+        st.update({"responses": len(pooled[name]), "never": never})
+        stats[name] = st
+        md.append(f"| {name} | {len(pooled[name])} | " + " | ".join(
+            f"{1e3 * st[k]:.0f}" if k in st else "—" for k in ("median", "p95", "max")) + f" | {never} |")
+    if tds:
+        md += ["", f"`touchdown` after the first contact: median {1e3 * np.median(tds):.1f} ms, largest "
+                   f"{1e3 * max(tds):.1f} ms, earliest {1e3 * min(tds):.1f} ms over {len(tds)} runs "
+                   "(negative: the radius crossed the contact threshold, 4 % inside the wall noise-free, "
+                   "before the plant's penetration turned positive)."]
+    summary["held_latency"] = stats
+    corpus = ROOT / "docs" / "validation" / "corpus_latency.json"
+    if corpus.exists():
+        plots.latency_clearance(json.loads(corpus.read_text()), figs)
+        md += ["", "On the orbit corpus (clearances 0.1–1 mm; tables per family in the corpus section "
+                   "below), every established response's latency against the clearance, perfect "
+                   "installation, noise-free, 20 dB and 10 dB:", "",
+               "![latency against clearance](validation/latency_clearance.png)"]
+    md.append("")
+    return md
 
 
 def compute_cost():

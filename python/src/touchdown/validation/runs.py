@@ -1,9 +1,10 @@
 """The coupled runs of the validation study and their scores.
 
-Every run couples ONE RotorTdb to TWO OrbitIdentifier instances in the one loop of
-touchdown.cosim: one with bore_estimation = true (the default, the identifier as shipped) and
-one with bore_estimation = false (every cue measured against the clearance parameter and the
-sensor zero). Each run is scored in its worker process with the definitions of
+Every run couples ONE RotorTdb to THREE OrbitIdentifier instances in the one loop of
+touchdown.cosim: one as shipped (bore_estimation and early_decision true), one with
+bore_estimation = false (every cue measured against the clearance parameter and the sensor
+zero) and one with early_decision = false (the analysis window's class alone, the
+single-window path). Each run is scored in its worker process with the definitions of
 touchdown.scoring; the identifier's analysis window follows from its parameters as the
 identifier derives it (touchdown.reference.orbit_id_numpy.Settings.from_parameters, on the
 FMU's own start values), the plant's truth window is the run's `truth_window` (the FMU's
@@ -31,7 +32,9 @@ from .conditions import CONDITIONS, STEP
 
 BORE_OUTPUTS = ["bore_centre_x", "bore_centre_y", "bore_radius", "bore_quality", "bore_valid"]
 PLANT_RECORD = ["x", "y", "penetration", "x_true", "y_true", "orbit_truth"]
-CLASSES = [("on", "orbit_class"), ("raw", "raw_class"), ("paper", "paper_class"), ("off", "off_class")]
+CLASSES = [("on", "orbit_class"), ("raw", "raw_class"), ("paper", "paper_class"), ("off", "off_class"),
+           ("single", "single_class")]
+TIMED = [("identifier", "orbit_class"), ("single window", "single_class"), ("paper", "paper_class")]
 
 
 def analysis_window(identifier_values: dict, fmu_dir: Path) -> float:
@@ -47,21 +50,25 @@ def truth_window(plant_values: dict, fmu_dir: Path) -> float:
 
 @functools.lru_cache(maxsize=None)
 def _system(fmu_dir: Path) -> System:
-    """The worker process's RotorTdb and two OrbitIdentifiers, made once and reused from run to
+    """The worker process's RotorTdb and three OrbitIdentifiers, made once and reused from run to
     run through fmi2Reset (unpacked inside the study's copy of the FMUs, removed with it)."""
-    return System(("identifier_on", "identifier_off"), fmu_dir, unzipdir=fmu_dir / "instances")
+    return System(("identifier_on", "identifier_off", "identifier_single"), fmu_dir,
+                  unzipdir=fmu_dir / "instances")
 
 
 def dual_run(values: dict, clearance: float, stop: float, fmu_dir: Path, tail: float):
-    """ONE RotorTdb coupled to TWO OrbitIdentifiers (bore_estimation true and false). Records
+    """ONE RotorTdb coupled to THREE OrbitIdentifiers (as shipped, bore_estimation false,
+    early_decision false). Records
     the lean columns per communication point, and at the end the bore estimate, the plant's
     effective clearance and the radius traced in contact over the last `tail` seconds."""
     common = {"clearance": clearance, "sample_rate": 1.0 / STEP}
     s = _system(fmu_dir)
-    s.start(stop, values, [{**common, "bore_estimation": True}, {**common, "bore_estimation": False}])
-    on, off = s.identifiers
-    tr = s.run(stop, STEP, record={s.plant: PLANT_RECORD, on: ["orbit_class", "raw_class", "paper_class"],
-                                  off: ["orbit_class"]})
+    s.start(stop, values, [{**common, "bore_estimation": True}, {**common, "bore_estimation": False},
+                           {**common, "early_decision": False}])
+    on, off, single = s.identifiers
+    tr = s.run(stop, STEP, record={s.plant: PLANT_RECORD,
+                                  on: ["orbit_class", "raw_class", "paper_class", "touchdown"],
+                                  off: ["orbit_class"], single: ["orbit_class"]})
     end = on.get(BORE_OUTPUTS)
     end.update(s.plant.get(["effective_clearance"]))
     s.terminate()
@@ -71,7 +78,8 @@ def dual_run(values: dict, clearance: float, stop: float, fmu_dir: Path, tail: f
     last = (tr.time >= stop - tail) & (p["penetration"] > 0)
     end["traced_radius"] = float(np.mean(np.hypot(p["x_true"][last], p["y_true"][last]))) if last.any() else math.nan
     cols = {"time": tr.time, "x": p["x"], "y": p["y"], "penetration": p["penetration"],
-            "orbit_truth": p["orbit_truth"], **tr[on], "off_class": tr[off]["orbit_class"]}
+            "orbit_truth": p["orbit_truth"], **tr[on], "off_class": tr[off]["orbit_class"],
+            "single_class": tr[single]["orbit_class"]}
     return cols, end, tr.wall_time
 
 
@@ -95,8 +103,11 @@ def one_run(job):
     mask = scoring.scored_mask(t, truth, warmup, tw, window)
     score = {key: scoring.accuracy(cols[col], truth, mask) for key, col in CLASSES}
     lats = scoring.latencies(t, truth, cols["orbit_class"], window)
+    held = {name: scoring.held_latencies(t, truth, cols[col]) for name, col in TIMED}
+    touchdown = scoring.first_delay(t, cols["penetration"] > 0, cols["touchdown"] > 0.5)
     after = scoring.after(t, warmup)
-    out = {"score": score, "lat": lats, "window": window, "truth_window": tw, "end": end,
+    out = {"score": score, "lat": lats, "held": held, "touchdown_delay": touchdown,
+           "window": window, "truth_window": tw, "end": end,
            "scored": int(mask.sum()),
            "max_gap": float(max(0.0, -cols["penetration"][after].min()) / c) if after.any() else 0.0}
     if ckey == "ideal" and snr is None:
@@ -127,7 +138,7 @@ def snapshot_fmus(dest: Path) -> dict:
         info[name] = {"sha256": hashlib.sha256(data).hexdigest()[:12],
                       "built": time.strftime("%Y-%m-%d %H:%M", time.localtime((src / name).stat().st_mtime))}
     names = set(variables(dest / IDENTIFIER_FMU))
-    missing = [n for n in ["bore_estimation"] + BORE_OUTPUTS if n not in names]
+    missing = [n for n in ["bore_estimation", "early_decision", "touchdown"] + BORE_OUTPUTS if n not in names]
     if missing:
         raise SystemExit(f"validation: OrbitIdentifier.fmu lacks {', '.join(missing)}; rebuild it (scripts/build-fmus)")
     return info

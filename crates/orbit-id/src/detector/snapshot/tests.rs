@@ -28,13 +28,13 @@ fn another_format_is_refused_by_its_number_before_anything_else_is_read() {
     let e = serde_json::from_value::<Detector>(v)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("format 2") && e.contains("expected 4"), "{e}");
+    assert!(e.contains("format 2") && e.contains("expected 5"), "{e}");
     let mut v = serde_json::to_value(&det).unwrap();
-    v["format"] = serde_json::json!(5);
+    v["format"] = serde_json::json!(6);
     let e = serde_json::from_value::<Detector>(v)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("format 5") && e.contains("expected 4"), "{e}");
+    assert!(e.contains("format 6") && e.contains("expected 5"), "{e}");
     // Binary: postcard keeps no message, but the refusal is the detector's own (a custom
     // error), not a decoding failure further on.
     let mut bytes = postcard::to_stdvec(&det).unwrap();

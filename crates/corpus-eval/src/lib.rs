@@ -134,6 +134,20 @@ pub struct RuleScore {
     pub tally: Tally,
     /// The latency of every established response, s (None: never found).
     pub latencies: Vec<Option<f64>>,
+    /// Flicker on steady responses: changes of the reported class between consecutive counted
+    /// samples, and the counted time, s.
+    pub changes: u64,
+    pub steady: f64,
+}
+
+/// Changes of `class` between consecutive samples that both count, and the counted time at
+/// `sample_rate`.
+pub fn flicker(class: &[OrbitClass], counted: &[bool], sample_rate: f64) -> (u64, f64) {
+    let changes = (1..class.len())
+        .filter(|&k| counted[k] && counted[k - 1] && class[k] != class[k - 1])
+        .count() as u64;
+    let n = counted.iter().filter(|&&c| c).count();
+    (changes, n as f64 / sample_rate)
 }
 
 /// One record under one condition.
@@ -269,10 +283,13 @@ pub fn score_record(
                 run(&x, &y, rule_settings(rule, clearance, fs)).class
             }
         };
+        let (changes, steady) = flicker(&series, &counted, fs);
         out.push(RuleScore {
             rule,
             tally: Tally::of(&rec.truth, &series, &counted),
             latencies: latencies(rec, &series),
+            changes,
+            steady,
         });
     }
     let touchdown = full.map(|r| r.touchdown).unwrap_or_default();

@@ -231,8 +231,9 @@ fn touchdown_cells(scores: &[RecordScore]) -> String {
 fn latency_table(md: &mut String, conds: &[Condition], scores: &[Vec<RecordScore>]) {
     let _ = writeln!(
         md,
-        "\nLatency (ms; held for {:.0} ms) of the established responses, and `touchdown` after \
-         the first contact (ms):\n",
+        "\nLatency (ms; held for {:.0} ms) of the established responses, `touchdown` after the \
+         first contact (ms), and flicker (class changes per second over the counted samples, \
+         away from changes of the truth):\n",
         1e3 * corpus_eval::HOLD
     );
     let _ = write!(md, "| installation | noise | responses |");
@@ -240,8 +241,12 @@ fn latency_table(md: &mut String, conds: &[Condition], scores: &[Vec<RecordScore
         let n = r.name();
         let _ = write!(md, " {n} median | {n} p95 | {n} max | {n} not found |");
     }
-    let _ = writeln!(md, " touchdown median | touchdown max | false touchdowns |");
-    let _ = writeln!(md, "|{}", " --- |".repeat(3 + 4 * TIMED.len() + 3));
+    let _ = writeln!(
+        md,
+        " touchdown median | touchdown max | false touchdowns | flicker /s identifier | \
+         flicker /s single window |"
+    );
+    let _ = writeln!(md, "|{}", " --- |".repeat(3 + 4 * TIMED.len() + 5));
     let mut rows: Vec<(String, String, Vec<RecordScore>)> = conds
         .iter()
         .zip(scores)
@@ -259,7 +264,27 @@ fn latency_table(md: &mut String, conds: &[Condition], scores: &[Vec<RecordScore
         for r in TIMED {
             let _ = write!(md, " {} |", latency_cells(&pooled_latencies(&sc, r)));
         }
-        let _ = writeln!(md, " {} |", touchdown_cells(&sc));
+        let _ = writeln!(
+            md,
+            " {} | {} | {} |",
+            touchdown_cells(&sc),
+            flicker_cell(&sc, Rule::Identifier),
+            flicker_cell(&sc, Rule::SingleWindow)
+        );
+    }
+}
+
+/// Class changes per second of steady response (the counted samples) under `rule`.
+fn flicker_cell(scores: &[RecordScore], rule: Rule) -> String {
+    let (mut changes, mut time) = (0u64, 0.0);
+    for r in scores.iter().filter_map(|s| s.rule(rule)) {
+        changes += r.changes;
+        time += r.steady;
+    }
+    if time > 0.0 {
+        format!("{:.2}", changes as f64 / time)
+    } else {
+        "—".into()
     }
 }
 

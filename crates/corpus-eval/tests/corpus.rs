@@ -114,7 +114,7 @@ fn every_family_is_identified_within_its_latency_ceilings() {
             Family::Pendulum => [(0.025, 0), (0.03, 0)],
             Family::FullRub => [(0.01, 0), (0.035, 0)],
             Family::Levitated => [(0.0, 0), (0.0, 0)],
-            Family::Transition => [(0.025, 0), (0.015, 0)],
+            Family::Transition => [(0.025, 0), (0.025, 0)],
             Family::Impact => [(0.01, 1), (0.045, 3)],
             Family::Plant => [(0.01, 3), (0.01, 5)],
         }

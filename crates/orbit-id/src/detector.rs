@@ -463,11 +463,6 @@ impl Detector {
         // Flights are depths below the wall: they need a wall learnt from contact (or the
         // prior taken as it is, with the estimator off). A whirl's travel needs no geometry.
         let wall_known = d.bore.valid || !s.bore_estimation;
-        // Against analyses that see bouncing, a full rub must show a second turn: a journal
-        // thrown round the bore can stay near the wall for one.
-        let sustained = |v: &early::EarlyVerdict| {
-            st.window_class != OrbitClass::RubBouncing || v.travel >= 2 * early::FULL_RUB_OCTANTS
-        };
         let seen_after = (s.window_len + s.hysteresis as usize * s.hop) as u64;
         (d.class, d.confidence, d.early) = match verdict {
             Some(v)
@@ -475,7 +470,10 @@ impl Detector {
                     || (v.strong
                         && v.age < seen_after
                         && if v.class == OrbitClass::FullRub {
-                            sustained(&v)
+                            // A journal thrown round the bore can keep to the wall for a
+                            // turn or two between flights: against analyses that see
+                            // bouncing, their window decides.
+                            st.window_class != OrbitClass::RubBouncing
                         } else {
                             wall_known
                         }) =>

@@ -89,8 +89,6 @@ pub(super) struct EarlyVerdict {
     /// contact run, the touchdown): once an analysis window has seen all of it, the window
     /// decides.
     pub age: u64,
-    /// The one-way travel of the contact direction, octant boundaries.
-    pub travel: i32,
 }
 
 /// Thresholds derived from the noise, in `q`.
@@ -269,6 +267,20 @@ impl Early {
             return Err(format!(
                 "short-analysis mean over {} samples (octant {}), expected 1 to {cap} (0 to 7)",
                 self.th.m, self.octant
+            ));
+        }
+        let times = [
+            self.peak_at,
+            self.anchor_at,
+            self.episode_at,
+            self.run_at,
+            self.onset_at,
+            self.last_impact.unwrap_or(0),
+        ];
+        if times.iter().any(|&t| t > self.samples) {
+            return Err(format!(
+                "short-analysis sample numbers {times:?} beyond the {} samples seen",
+                self.samples
             ));
         }
         if self.ring.iter().any(|v| !v.is_finite()) || !self.sum.is_finite() {
@@ -499,9 +511,8 @@ impl Early {
     /// bore from impact to impact still sits well inside the wall on average.
     fn on_the_wall_while_travelling(&self) -> bool {
         let n = self.travel_n.max(1) as f64;
-        let var = self.noise().unwrap_or(0.0);
-        let gap = TRAVEL_GAP.max(WALL_SIGMAS * 2.0 * var.sqrt() / n.sqrt());
-        self.travel_sum / n >= 1.0 - gap
+        let spread = WALL_SIGMAS * 2.0 * self.noise().unwrap_or(0.0).sqrt() / n.sqrt();
+        self.travel_sum / n >= 1.0 - TRAVEL_GAP.max(spread)
     }
 
     /// What the short analyses decide now; None before touchdown.
@@ -521,7 +532,6 @@ impl Early {
                 strong: true,
                 confidence: (f64::from(travel) / 8.0).min(1.0),
                 age: n - self.anchor_at,
-                travel,
             });
         }
         let within = |t: u64| ((n - t) as f64) <= period;
@@ -531,7 +541,6 @@ impl Early {
                 strong: true,
                 confidence: 1.0 - 0.5f64.powi(self.impacts as i32),
                 age: n - self.episode_at,
-                travel,
             });
         }
         let run = self.run as f64;
@@ -541,7 +550,6 @@ impl Early {
                 strong: false,
                 confidence: (0.5 + 0.5 * run / period).min(1.0),
                 age: n - self.run_at,
-                travel,
             });
         }
         // Touched down, and neither sustained contact nor repeated impacts yet.
@@ -550,7 +558,6 @@ impl Early {
             strong: false,
             confidence: 0.5,
             age: n - self.onset_at,
-            travel,
         })
     }
 }

@@ -3,8 +3,8 @@
 use fixtures::synth::{self, Signal};
 use orbit_class::OrbitClass;
 
-use crate::Detector;
 use crate::settings::{STANDARD_GRAVITY, Settings};
+use crate::{Decision, Detector};
 
 const C: f64 = 0.25e-3;
 const FS: f64 = 10e3;
@@ -42,16 +42,21 @@ fn drop_onto_the_bottom(hold: f64, rest: f64) -> (Signal, usize) {
     )
 }
 
-fn touchdown_series(sig: &Signal, s: &Settings) -> Vec<bool> {
+/// The decision after each sample.
+fn decisions(sig: &Signal, s: &Settings) -> Vec<Decision> {
     let mut det = Detector::new(s.clone()).unwrap();
     sig.x
         .iter()
         .zip(&sig.y)
         .map(|(&x, &y)| {
             det.push(x, y);
-            det.decision().touchdown
+            *det.decision()
         })
         .collect()
+}
+
+fn touchdown_series(sig: &Signal, s: &Settings) -> Vec<bool> {
+    decisions(sig, s).iter().map(|d| d.touchdown).collect()
 }
 
 #[test]
@@ -131,15 +136,7 @@ fn a_window_without_contact_ends_the_touchdown() {
 
 /// The class the detector reports after each sample.
 fn classes(sig: &Signal, s: &Settings) -> Vec<OrbitClass> {
-    let mut det = Detector::new(s.clone()).unwrap();
-    sig.x
-        .iter()
-        .zip(&sig.y)
-        .map(|(&x, &y)| {
-            det.push(x, y);
-            det.decision().class
-        })
-        .collect()
+    decisions(sig, s).iter().map(|d| d.class).collect()
 }
 
 #[test]

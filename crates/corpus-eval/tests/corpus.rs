@@ -115,8 +115,8 @@ fn every_family_is_identified_within_its_latency_ceilings() {
             Family::FullRub => [(0.01, 0), (0.035, 0)],
             Family::Levitated => [(0.0, 0), (0.0, 0)],
             Family::Transition => [(0.025, 0), (0.025, 0)],
-            Family::Impact => [(0.01, 1), (0.045, 3)],
-            Family::Plant => [(0.01, 3), (0.01, 5)],
+            Family::Impact => [(0.01, 0), (0.01, 1)],
+            Family::Plant => [(0.01, 1), (0.01, 2)],
         }
     };
     let mut failures = Vec::new();

@@ -98,8 +98,9 @@
 //! first contact until a whole window without one. They decide what needs less than a window:
 //! a full rub once the contact has travelled 315° at the wall in one contact run (over the top
 //! of the bore), bouncing at two impacts within a pendulum period (once the wall is learnt), and —
-//! only while no analysis has seen the touchdown — bouncing at the first contact and a
-//! pendulum after half a period of sustained contact. The reported class is theirs while the
+//! only while no analysis has seen the touchdown — bouncing at the first contact and, for a
+//! journal that did not arrive by impacts, a pendulum after half a period of sustained
+//! contact. The reported class is theirs while the
 //! analyses cannot have seen their evidence, the analyses' otherwise
 //! ([`Decision::early`] says which); `early_decision = false` restores the single-window path.
 //!

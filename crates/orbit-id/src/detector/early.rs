@@ -157,6 +157,8 @@ pub(super) struct Early {
     run_max: i32,
     /// Sample number of the latest impact (contact after a flight).
     last_impact: Option<u64>,
+    /// An impact has been seen since the touchdown (the journal arrived from a flight).
+    impacted: bool,
     /// Impacts in the current bouncing episode (each within a pendulum period of the last),
     /// and the sample number of its first.
     impacts: u32,
@@ -244,6 +246,7 @@ impl Early {
             run_min: 0,
             run_max: 0,
             last_impact: None,
+            impacted: false,
             impacts: 0,
             episode_at: 0,
             run_at: 0,
@@ -470,6 +473,7 @@ impl Early {
                         self.episode_at = n;
                     }
                     self.last_impact = Some(n);
+                    self.impacted = true;
                 }
                 if !self.touchdown {
                     self.touchdown = true;
@@ -491,6 +495,7 @@ impl Early {
             if self.touchdown && self.since_contact >= s.window_len as u64 {
                 // A whole analysis window without contact: back to levitation.
                 self.touchdown = false;
+                self.impacted = false;
                 self.forget_impacts();
                 self.run = 0;
             }
@@ -544,7 +549,13 @@ impl Early {
             });
         }
         let run = self.run as f64;
-        if in_run && run >= 0.5 * period && self.run_max - self.run_min <= PENDULUM_OCTANTS {
+        // Only for a journal that has not arrived by impacts: after a drop, sustained contact
+        // for half a period cannot be told from chatter whose flights are too shallow to see.
+        if !self.impacted
+            && in_run
+            && run >= 0.5 * period
+            && self.run_max - self.run_min <= PENDULUM_OCTANTS
+        {
             return Some(EarlyVerdict {
                 class: OrbitClass::Pendulum,
                 strong: false,

@@ -197,9 +197,12 @@ pub struct State {
     /// The bore-geometry estimate.
     bore: BoreState,
     debounce: Debounce,
-    /// The analyses' class after the debounce, and its confidence.
+    /// The analyses' class after the debounce, its confidence, the number of samples seen when
+    /// it last changed and the class before that change.
     window_class: OrbitClass,
     window_confidence: f64,
+    window_since: u64,
+    window_before: OrbitClass,
     /// The short analyses.
     early: Early,
     decision: Decision,
@@ -225,6 +228,8 @@ impl State {
             debounce: Debounce::default(),
             window_class: OrbitClass::NoTouchdown,
             window_confidence: 0.0,
+            window_since: 0,
+            window_before: OrbitClass::NoTouchdown,
             early: Early::new(s),
             decision: Decision::default(),
             samples: 0,
@@ -247,6 +252,12 @@ impl State {
             return Err(format!(
                 "ring indices head = {}, filled = {}, since = {} inconsistent with window_len = {l}",
                 self.head, self.filled, self.since
+            ));
+        }
+        if self.window_since > self.samples {
+            return Err(format!(
+                "analyses' class changed at sample {} of {}",
+                self.window_since, self.samples
             ));
         }
         if self.xs.iter().chain(&self.ys).any(|v| !v.is_finite()) {
@@ -382,6 +393,8 @@ impl Detector {
         st.debounce = Debounce::default();
         st.window_class = OrbitClass::NoTouchdown;
         st.window_confidence = 0.0;
+        st.window_since = 0;
+        st.window_before = OrbitClass::NoTouchdown;
         st.early.reset();
         st.decision = Decision::default();
         st.decision.bore = st.bore.estimate(self.settings.clearance);
@@ -472,8 +485,13 @@ impl Detector {
                         && if v.class == OrbitClass::FullRub {
                             // A journal thrown round the bore can keep to the wall for a
                             // turn or two between flights: against analyses that see
-                            // bouncing, their window decides.
+                            // bouncing, their window decides — unless they turned from a
+                            // swing to bouncing while the travel went on, confused by the
+                            // change itself (a swing becoming a whirl passes through a
+                            // window that is neither).
                             st.window_class != OrbitClass::RubBouncing
+                                || (st.window_before == OrbitClass::Pendulum
+                                    && st.window_since > st.samples - v.age)
                         } else {
                             wall_known
                         }) =>
@@ -633,11 +651,16 @@ impl Detector {
         let raw = verdict.class;
         d.ready = true;
         // The first analysis sets the class: there is no established class to protect yet.
-        st.window_class = if d.analyses == 0 {
+        let class = if d.analyses == 0 {
             raw
         } else {
             st.debounce.update(st.window_class, raw, s.hysteresis)
         };
+        if class != st.window_class {
+            st.window_before = st.window_class;
+            st.window_class = class;
+            st.window_since = st.samples;
+        }
         d.raw_class = raw;
         d.paper_class = paper;
         d.mean_radius_ratio = cues.mean_radius;

@@ -218,3 +218,22 @@ fn snapshots_in_the_middle_of_a_short_analysis_continue_bit_for_bit() {
     }
     assert!(snaps > 20);
 }
+
+/// A swing that becomes a whirl is reported as full rub within about a turn of the whirl,
+/// long before the window has moved on, and stays so.
+#[test]
+fn a_swing_becoming_a_whirl_is_a_full_rub_within_a_turn() {
+    let s = Settings::derived(C, FS);
+    let swing = synth::pendulum(C, FS, 0.3, 0.5, 0.95 * s.pendulum_frequency);
+    let start = swing.len();
+    let sig = swing.then(&synth::full_rub(C, FS, 0.3, -150.0, 1.0));
+    let cl = classes(&sig, &s);
+    assert_eq!(cl[start - 1], OrbitClass::Pendulum);
+    let first = cl[start..]
+        .iter()
+        .position(|&c| c == OrbitClass::FullRub)
+        .unwrap();
+    let turn = FS / 150.0;
+    assert!((first as f64) <= 1.5 * turn, "full rub {first} samples into the whirl");
+    assert!(cl[start + first..].iter().all(|&c| c == OrbitClass::FullRub));
+}

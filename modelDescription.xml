@@ -41,7 +41,7 @@
       <Real start="0" unit="m"/></ScalarVariable>
     <!-- 2 --><ScalarVariable name="y" valueReference="1" causality="input" variability="continuous" description="Vertical displacement of the rotor centre as the sensor reads it, up positive">
       <Real start="0" unit="m"/></ScalarVariable>
-    <!-- 3 --><ScalarVariable name="orbit_class" valueReference="10" causality="output" variability="discrete" description="Identified orbit response, debounced: 0 no touchdown, 1 combined rub and bouncing, 2 pendulum vibration, 3 full rub">
+    <!-- 3 --><ScalarVariable name="orbit_class" valueReference="10" causality="output" variability="discrete" description="Identified orbit response: 0 no touchdown, 1 combined rub and bouncing, 2 pendulum vibration, 3 full rub; from the short per-sample analyses while the analysis window cannot have seen their evidence (the first contact, repeated impacts, a full rub over the top of the bore, a swing of half a period), else the analyses' class debounced by hysteresis">
       <Integer/></ScalarVariable>
     <!-- 4 --><ScalarVariable name="mean_radius_ratio" valueReference="11" causality="output" variability="discrete" description="Mean radial displacement over the analysis window about the estimated bore centre, divided by the local bore radius (noise corrected)">
       <Real unit="1"/></ScalarVariable>

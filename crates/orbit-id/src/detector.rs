@@ -211,6 +211,37 @@ pub struct State {
 }
 
 impl State {
+    /// Whether a verdict of the short analyses decides the reported class (docs/model.md,
+    /// "Early decisions"): any verdict while no analysis has seen the touchdown (none has run,
+    /// or the analyses' class is still "no touchdown"); a strong one (a full rub over the top,
+    /// repeated impacts) until a window and the debounce have passed over all of its evidence.
+    /// A weak one (the onset of contact, a swing of half a period) never overrides analyses
+    /// that have seen the contact.
+    fn early_holds(&self, v: &early::EarlyVerdict, s: &Settings) -> bool {
+        // No analysis has seen the touchdown yet: every verdict decides.
+        if !self.decision.ready || self.window_class == OrbitClass::NoTouchdown {
+            return true;
+        }
+        // Otherwise only a strong one whose evidence the analyses cannot all have seen.
+        let seen_after = (s.window_len + s.hysteresis as usize * s.hop) as u64;
+        if !v.strong || v.age >= seen_after {
+            return false;
+        }
+        if v.class == OrbitClass::FullRub {
+            // A journal thrown round the bore can keep to the wall for a turn or two between
+            // flights: against analyses that see bouncing, their window decides — unless they
+            // turned from a swing to bouncing while the travel went on, confused by the change
+            // itself (a swing becoming a whirl passes through windows that are neither).
+            self.window_class != OrbitClass::RubBouncing
+                || (self.window_before == OrbitClass::Pendulum
+                    && self.window_since > self.samples - v.age)
+        } else {
+            // Flights are depths below the wall: they need a wall learnt from contact (or the
+            // prior taken as it is, with the estimator off).
+            self.decision.bore.valid || !s.bore_estimation
+        }
+    }
+
     fn new(s: &Settings) -> State {
         let (len, hop) = (s.window_len, s.hop);
         State {
@@ -457,46 +488,20 @@ impl Detector {
         finished
     }
 
-    /// The reported class after every sample. The short analyses decide what the analyses
-    /// have not seen yet: a strong verdict (a full rub over the top, repeated impacts) until a
-    /// window and the debounce have passed over all of its evidence; a weak one (the onset of
-    /// contact, a swing of half a period) only while no analysis has seen the touchdown (none
-    /// yet, or its class is still "no touchdown"). Otherwise the analyses' debounced class.
+    /// The reported class after every sample: the short analyses' verdict where it holds
+    /// ([`State::early_holds`]), otherwise the analyses' debounced class.
     fn combine(&mut self) {
         let s = &self.settings;
         let st = &mut self.state;
-        let d = &mut st.decision;
-        d.touchdown = st.early.touchdown();
+        st.decision.touchdown = st.early.touchdown();
         let verdict = if s.early_decision {
-            st.early.verdict(s)
+            st.early.verdict(s).filter(|v| st.early_holds(v, s))
         } else {
             None
         };
-        let unseen = !d.ready || st.window_class == OrbitClass::NoTouchdown;
-        // Flights are depths below the wall: they need a wall learnt from contact (or the
-        // prior taken as it is, with the estimator off). A whirl's travel needs no geometry.
-        let wall_known = d.bore.valid || !s.bore_estimation;
-        let seen_after = (s.window_len + s.hysteresis as usize * s.hop) as u64;
-        (d.class, d.confidence, d.early) = match verdict {
-            Some(v)
-                if unseen
-                    || (v.strong
-                        && v.age < seen_after
-                        && if v.class == OrbitClass::FullRub {
-                            // A journal thrown round the bore can keep to the wall for a
-                            // turn or two between flights: against analyses that see
-                            // bouncing, their window decides — unless they turned from a
-                            // swing to bouncing while the travel went on, confused by the
-                            // change itself (a swing becoming a whirl passes through a
-                            // window that is neither).
-                            st.window_class != OrbitClass::RubBouncing
-                                || (st.window_before == OrbitClass::Pendulum
-                                    && st.window_since > st.samples - v.age)
-                        } else {
-                            wall_known
-                        }) =>
-            {
-                let agree = d.ready && v.class == st.window_class;
+        let (class, confidence, early) = match verdict {
+            Some(v) => {
+                let agree = st.decision.ready && v.class == st.window_class;
                 let conf = if agree {
                     v.confidence.max(st.window_confidence)
                 } else {
@@ -504,8 +509,10 @@ impl Detector {
                 };
                 (v.class, conf, true)
             }
-            _ => (st.window_class, st.window_confidence, false),
+            None => (st.window_class, st.window_confidence, false),
         };
+        let d = &mut st.decision;
+        (d.class, d.confidence, d.early) = (class, confidence, early);
     }
 
     /// True between the two halves of an analysis (the FFT is done, the decision update runs

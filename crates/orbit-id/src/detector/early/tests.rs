@@ -234,6 +234,13 @@ fn a_swing_becoming_a_whirl_is_a_full_rub_within_a_turn() {
         .position(|&c| c == OrbitClass::FullRub)
         .unwrap();
     let turn = FS / 150.0;
-    assert!((first as f64) <= 1.5 * turn, "full rub {first} samples into the whirl");
-    assert!(cl[start + first..].iter().all(|&c| c == OrbitClass::FullRub));
+    assert!(
+        (first as f64) <= 1.5 * turn,
+        "full rub {first} samples into the whirl"
+    );
+    assert!(
+        cl[start + first..]
+            .iter()
+            .all(|&c| c == OrbitClass::FullRub)
+    );
 }

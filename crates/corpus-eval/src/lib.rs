@@ -222,9 +222,9 @@ pub fn report_times(rec: &Record) -> Vec<f64> {
 }
 
 /// The latency of every established response of the record's truth for a class series
-/// (`orbit_class::score::held_latencies` with [`HOLD`]).
-pub fn latencies(rec: &Record, class: &[OrbitClass]) -> Vec<Option<f64>> {
-    score::held_latencies(&report_times(rec), &rec.truth, class, HOLD)
+/// reported at `time` ([`report_times`]; `orbit_class::score::held_latencies` with [`HOLD`]).
+pub fn latencies(rec: &Record, time: &[f64], class: &[OrbitClass]) -> Vec<Option<f64>> {
+    score::held_latencies(time, &rec.truth, class, HOLD)
         .into_iter()
         .map(|r| r.latency)
         .collect()
@@ -267,6 +267,7 @@ pub fn score_record(
     // Estimator on and off share the window: it follows from the clearance and the rate.
     let counted = counted(rec, settings(clearance, fs, true).window_len as f64 / fs);
     let mut out = Vec::with_capacity(rules.len());
+    let time = report_times(rec);
     let mut full: Option<Run> = None;
     for &rule in rules {
         let series = match rule {
@@ -287,7 +288,7 @@ pub fn score_record(
         out.push(RuleScore {
             rule,
             tally: Tally::of(&rec.truth, &series, &counted),
-            latencies: latencies(rec, &series),
+            latencies: latencies(rec, &time, &series),
             changes,
             steady,
         });

@@ -169,6 +169,12 @@ pub(super) struct Early {
     samples: u64,
 }
 
+/// The pendulum period of the settings, samples.
+#[inline]
+fn period(s: &Settings) -> f64 {
+    s.sample_rate / s.pendulum_frequency
+}
+
 /// Octant of the direction `(u, v)`, counter-clockwise from +u.
 #[inline]
 fn octant(u: f64, v: f64) -> u8 {
@@ -193,7 +199,7 @@ impl Early {
     }
 
     fn capacity(s: &Settings) -> usize {
-        let quarter = (s.sample_rate / (4.0 * s.pendulum_frequency)).ceil();
+        let quarter = (0.25 * period(s)).ceil();
         let fast = (FAST_SPAN * s.sample_rate).ceil();
         let cap = quarter.max(fast).max(4.0);
         if cap.is_finite() {
@@ -389,7 +395,8 @@ impl Early {
             _ => 0, // half a turn in one sample: the direction is ambiguous
         };
         self.octant = o;
-        self.follow_travel(s);
+        let period = period(s);
+        self.follow_travel(period);
         self.travel_sum += q - self.th.bias;
         self.travel_n += 1;
         if self.noise_d2.is_none() || self.filled < self.th.m {
@@ -397,15 +404,21 @@ impl Early {
         }
         let mean = self.sum / self.th.m as f64 - self.th.bias;
         let beyond = mean >= 2.0 - self.th.flight;
-        self.track(mean >= self.th.contact, mean <= self.th.flight, beyond, s);
+        self.track(
+            mean >= self.th.contact,
+            mean <= self.th.flight,
+            beyond,
+            period,
+            s,
+        );
     }
 
     /// The one-way travel of the direction: its furthest point, and a new travel from there
     /// when the direction has turned back or stalled.
-    fn follow_travel(&mut self, s: &Settings) {
+    fn follow_travel(&mut self, period: f64) {
         let dir = (self.peak - self.anchor).signum();
         let further = self.turn - self.peak;
-        let stall = 0.25 * s.sample_rate / s.pendulum_frequency;
+        let stall = 0.25 * period;
         if further != 0 && (dir == 0 || further * dir > 0) {
             self.peak = self.turn;
             self.peak_at = self.samples;
@@ -447,9 +460,8 @@ impl Early {
     }
 
     /// The contact state machine for one sample.
-    fn track(&mut self, contact: bool, flight: bool, beyond: bool, s: &Settings) {
+    fn track(&mut self, contact: bool, flight: bool, beyond: bool, period: f64, s: &Settings) {
         let n = self.samples;
-        let period = s.sample_rate / s.pendulum_frequency;
         if contact {
             if !self.in_contact && (!self.touchdown || self.flew) {
                 // A contact run starts: after a flight it is an impact.
@@ -525,7 +537,7 @@ impl Early {
         if !self.touchdown {
             return None;
         }
-        let period = s.sample_rate / s.pendulum_frequency;
+        let period = period(s);
         let n = self.samples;
         // Sustained contact: a run without flights, in contact nine samples in ten (the share at
         // which the orbit classes call contact sustained).

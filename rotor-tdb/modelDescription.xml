@@ -236,6 +236,8 @@
       <Real start="0.0" min="-1e3" max="1e3" unit="rad"/></ScalarVariable>
     <!-- 92 --><ScalarVariable name="dense_output" valueReference="1064" causality="parameter" variability="fixed" description="true: the integrator keeps its own step across communication points while amb_force_x and amb_force_y stay the same, and a point inside a step is read from the step's Dormand–Prince continuous extension (within the integrator tolerance of stepping to it); false: every communication point ends an integrator step.">
       <Boolean start="true"/></ScalarVariable>
+    <!-- 93 --><ScalarVariable name="implicit_slip" valueReference="1070" causality="parameter" variability="fixed" description="true: an integrator step that the friction's relaxation of the slip would limit (a light race rolling under a large contact force) is an additive Runge–Kutta step, implicit in the slip's linearisation and explicit in the rest; false: every step explicit Dormand–Prince, the costlier reference. Same equations either way, every step within rel_tol and abs_tol.">
+      <Boolean start="true"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

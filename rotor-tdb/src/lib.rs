@@ -80,6 +80,7 @@ pub fn plant_params(p: &Parameters) -> PlantParams {
         // The XML keeps max_steps ≥ 1; a negative count would be no steps at all.
         max_steps: u32::try_from(p.max_steps).unwrap_or(0),
         dense_output: p.dense_output,
+        implicit_slip: p.implicit_slip,
         truth_window: p.truth_window,
         truth_duty_threshold: p.truth_duty_threshold,
         truth_whirl_turns: p.truth_whirl_turns,

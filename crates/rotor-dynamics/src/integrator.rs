@@ -25,7 +25,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{ContactState, Discrete, Model, N, SingularMassMatrix, State};
+use crate::model::{ContactState, Discrete, Model, N, SingularMassMatrix, SlipCoupling, State};
 use crate::model::{ITH, ITI, ITR, IVX, IVXH, IVY, IVYH, IW, IWI, IX, IXH, IY, IYH};
 
 // Butcher tableau of Dormand & Prince (1980).
@@ -68,6 +68,85 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
+// The additive Runge–Kutta pair ARK4(3)6L[2]SA of Kennedy and Carpenter (2003): an explicit
+// and a singly diagonally implicit (ESDIRK, L-stable, stiffly accurate) tableau of six stages
+// sharing the weights, order 4 with an embedded order 3. `X_E` is the explicit tableau,
+// `X_I` the implicit one (diagonal `X_GAMMA`), `X_B` the weights and `X_D` the embedded
+// weights; rows and columns are stages 1 … 6.
+const X_GAMMA: f64 = 0.25;
+const X_E: [[f64; 6]; 6] = [
+    [0.0; 6],
+    [0.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [13861.0 / 62500.0, 6889.0 / 62500.0, 0.0, 0.0, 0.0, 0.0],
+    [
+        -116923316275.0 / 2393684061468.0,
+        -2731218467317.0 / 15368042101831.0,
+        9408046702089.0 / 11113171139209.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        -451086348788.0 / 2902428689909.0,
+        -2682348792572.0 / 7519795681897.0,
+        12662868775082.0 / 11960479115383.0,
+        3355817975965.0 / 11060851509271.0,
+        0.0,
+        0.0,
+    ],
+    [
+        647845179188.0 / 3216320057751.0,
+        73281519250.0 / 8382639484533.0,
+        552539513391.0 / 3454668386233.0,
+        3354512671639.0 / 8306763924573.0,
+        4040.0 / 17871.0,
+        0.0,
+    ],
+];
+const X_I: [[f64; 6]; 6] = [
+    [0.0; 6],
+    [0.25, 0.25, 0.0, 0.0, 0.0, 0.0],
+    [8611.0 / 62500.0, -1743.0 / 31250.0, 0.25, 0.0, 0.0, 0.0],
+    [
+        5012029.0 / 34652500.0,
+        -654441.0 / 2922500.0,
+        174375.0 / 388108.0,
+        0.25,
+        0.0,
+        0.0,
+    ],
+    [
+        15267082809.0 / 155376265600.0,
+        -71443401.0 / 120774400.0,
+        730878875.0 / 902184768.0,
+        2285395.0 / 8070912.0,
+        0.25,
+        0.0,
+    ],
+    X_B,
+];
+const X_B: [f64; 6] = [
+    82889.0 / 524892.0,
+    0.0,
+    15625.0 / 83664.0,
+    69875.0 / 102672.0,
+    -2260.0 / 8211.0,
+    0.25,
+];
+const X_D: [f64; 6] = [
+    4586570599.0 / 29645900160.0,
+    0.0,
+    178811875.0 / 945068544.0,
+    814220225.0 / 1159782912.0,
+    -3700637.0 / 11593932.0,
+    61727.0 / 225920.0,
+];
+
+/// A step whose slip relaxation `h · rate` would be above this is taken with the Rosenbrock–W
+/// additive pair (the Dormand–Prince pair is stable up to 3.3 on the negative real axis; below
+/// the switch it is the more accurate of the two per evaluation).
+const STIFF_SLIP: f64 = 3.3;
+
 // Step-size control.
 /// Safety factor on the step size the error estimate predicts.
 const SAFETY: f64 = 0.9;
@@ -78,6 +157,9 @@ const ERROR_EXPONENT: f64 = 0.2;
 const BETA: f64 = 0.04;
 /// PI controller: exponent on the error norm of this step.
 const ALPHA: f64 = ERROR_EXPONENT - BETA * 0.75;
+/// The local error of an additive step's embedded 3rd-order solution scales as `h⁴`.
+const X_ERROR_EXPONENT: f64 = 0.25;
+const X_ALPHA: f64 = X_ERROR_EXPONENT - BETA * 0.75;
 /// After an accepted step the next one is at most `MAX_GROWTH` times longer …
 const MAX_GROWTH: f64 = 5.0;
 /// … and at most `MAX_SHRINK` times shorter.
@@ -109,9 +191,12 @@ pub struct StepStats {
     pub accepted: u64,
     /// Rejected steps since the start.
     pub rejected: u64,
+    /// Of the accepted steps, those taken with the additive (slip-implicit) pair.
+    pub additive: u64,
 }
 
-/// What the error norm is measured against, fixed for a plant.
+/// What the error norm is measured against, and whether stiff slip may be stepped linearly
+/// implicitly; fixed for a plant.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Tolerances {
     /// Per-component absolute tolerances.
@@ -120,6 +205,8 @@ pub(crate) struct Tolerances {
     rtol: f64,
     /// Smallest step the error control may ask for \[s\].
     min_step: f64,
+    /// Steps the slip relaxation would limit are Rosenbrock–W steps (else all are explicit).
+    pub implicit_slip: bool,
 }
 
 impl Tolerances {
@@ -145,6 +232,7 @@ impl Tolerances {
             atol: a,
             rtol: rel_tol,
             min_step,
+            implicit_slip: true,
         }
     }
 
@@ -176,6 +264,28 @@ enum Fsal {
     Last,
 }
 
+/// The method of a step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) enum Method {
+    /// The explicit Dormand–Prince 5(4) pair.
+    #[default]
+    DormandPrince,
+    /// The additive pair ARK4(3)6L[2]SA: implicit in the slip's rank-one linearisation,
+    /// explicit in the rest.
+    Additive,
+}
+
+impl Method {
+    /// The exponents of the step-size proposal: on the error norm after an accepted step
+    /// (PI controller), and after a rejected one.
+    fn exponents(self) -> (f64, f64) {
+        match self {
+            Method::DormandPrince => (ALPHA, ERROR_EXPONENT),
+            Method::Additive => (X_ALPHA, X_ERROR_EXPONENT),
+        }
+    }
+}
+
 /// What one call of [`Stepper::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Step {
@@ -194,6 +304,8 @@ pub(crate) struct AcceptedStep {
     pub h: f64,
     /// It ended exactly on the stop time.
     pub landed: bool,
+    /// Its method.
+    pub method: Method,
     /// The contact at its end.
     pub end: ContactState,
     /// The step control at its start (what [`Stepper::restart`] goes back to).
@@ -314,9 +426,17 @@ pub(crate) struct Stepper {
     /// Error norm of the last accepted step (PI controller memory).
     err_old: f64,
     stats: StepStats,
-    /// Stages `k1 … k7` of the last step tried.
+    /// Stages `k1 … k7` of the last step tried: the derivatives of a Dormand–Prince step; for
+    /// an additive step the derivatives at its six stages (the first at its start) in
+    /// `k1 … k6` and the derivative at its end in `k7`.
     #[serde(skip, default = "no_stages")]
     k: [State; STAGES],
+    /// The contact at the current state, once the first stage is at hand (not `Fsal::Stale`).
+    #[serde(skip)]
+    contact: ContactState,
+    /// The method of the last step tried.
+    #[serde(skip)]
+    method: Method,
     /// The end of the last step tried.
     #[serde(skip)]
     y_trial: State,
@@ -345,6 +465,8 @@ impl Stepper {
             err_old: ERROR_MEMORY_FLOOR,
             stats: StepStats::default(),
             k: no_stages(),
+            contact: ContactState::default(),
+            method: Method::DormandPrince,
             y_trial: State::zeros(),
             y_start: State::zeros(),
             fsal: Fsal::Stale,
@@ -384,6 +506,8 @@ impl Stepper {
 
     /// The continuous extension of the step `a` just accepted (valid until the next call of
     /// [`Stepper::step`]). Five vector combinations, no evaluation of the right-hand side.
+    /// An additive step's extension is the cubic Hermite interpolant of its two ends (the same
+    /// form with `r4 = 0`), accurate to third order inside like the Dormand–Prince one.
     pub fn dense(&self, a: &AcceptedStep) -> DenseStep {
         let k = &self.k;
         let h = a.h;
@@ -391,7 +515,12 @@ impl Stepper {
         let dy = self.y - y0;
         let r2 = k[0] * h - dy;
         let r3 = dy - k[STAGES - 1] * h - r2;
-        let r4 = (k[0] * D1 + k[2] * D3 + k[3] * D4 + k[4] * D5 + k[5] * D6 + k[6] * D7) * h;
+        let r4 = match a.method {
+            Method::DormandPrince => {
+                (k[0] * D1 + k[2] * D3 + k[3] * D4 + k[4] * D5 + k[5] * D6 + k[6] * D7) * h
+            }
+            Method::Additive => State::zeros(),
+        };
         DenseStep {
             t0: a.t0,
             h,
@@ -446,7 +575,9 @@ impl Stepper {
         limit: impl FnOnce(f64, &ContactState) -> Option<f64>,
     ) -> Result<Step, StepError> {
         match self.fsal {
-            Fsal::Stale => model.rhs_into(&self.y, d, &mut self.k[0])?,
+            Fsal::Stale => {
+                self.contact = model.rhs_and_contact_into(&self.y, d, &mut self.k[0])?;
+            }
             Fsal::Last => self.k[0] = self.k[STAGES - 1],
             Fsal::First => {}
         }
@@ -457,20 +588,37 @@ impl Stepper {
         if landed {
             h = remaining;
         }
-        let end = self.stages(model, d, h)?;
-        let mut err = tol.error_norm(&self.y, &self.y_trial, &self.error_estimate(h));
+        let stiff = if tol.implicit_slip {
+            model
+                .slip_coupling(&self.y, d, &self.contact)
+                .filter(|c| h * c.rate() > STIFF_SLIP)
+        } else {
+            None
+        };
+        let (end, error) = match stiff {
+            None => {
+                self.method = Method::DormandPrince;
+                (self.stages(model, d, h)?, self.error_estimate(h))
+            }
+            Some(coupling) => {
+                self.method = Method::Additive;
+                self.additive_stages(model, d, h, &coupling)?
+            }
+        };
+        let mut err = tol.error_norm(&self.y, &self.y_trial, &error);
         if !err.is_finite() {
             err = f64::INFINITY;
         }
         let (retry, why) = if err <= 1.0 {
             match limit(h, &end) {
                 None => {
-                    let (t0, control) = (self.t, self.control());
-                    self.accept(h, err, landed.then_some(t_stop));
+                    let (t0, control, method) = (self.t, self.control(), self.method);
+                    self.accept(h, err, landed.then_some(t_stop), &end);
                     return Ok(Step::Accepted(AcceptedStep {
                         t0,
                         h,
                         landed,
+                        method,
                         end,
                         control,
                     }));
@@ -478,8 +626,8 @@ impl Stepper {
                 Some(retry) => (retry, Rejection::Limit),
             }
         } else if err.is_finite() {
-            let factor =
-                (SAFETY * err.powf(-ERROR_EXPONENT)).clamp(REJECT_FACTOR_MIN, REJECT_FACTOR_MAX);
+            let exponent = self.method.exponents().1;
+            let factor = (SAFETY * err.powf(-exponent)).clamp(REJECT_FACTOR_MIN, REJECT_FACTOR_MAX);
             (h * factor, Rejection::Error)
         } else {
             (h * NON_FINITE_FACTOR, Rejection::NonFiniteError)
@@ -524,6 +672,57 @@ impl Stepper {
         model.rhs_and_contact_into(&self.y_trial, d, &mut k[6])
     }
 
+    /// The stages of an additive step of length `h` (their derivatives into `k2 … k6`, `k1` at
+    /// hand), its end (into `self.y_trial`) with the derivative there (into `k7`), and its
+    /// error estimate; gives the contact at its end. The right-hand side is split at the
+    /// step's start `y0` into `f_I(y) = J_s (y − y0)`, the slip's rank-one linearisation
+    /// `J_s = k_f b gᵀ`, taken implicitly, and `f_E = f − f_I`, taken explicitly. A stage
+    /// `Y_i = y0 + Z_i` solves `(I − hγ J_s) Z_i = R_i`, by Sherman–Morrison in closed form:
+    /// `Z_i = R_i + b · hγ k_f (gᵀR_i) / (1 − hγ k_f gᵀb)`. As `f_E + f_I = f`, the step is
+    /// `y0 + h Σ b_j f(Y_j)`. Six evaluations, no allocation.
+    #[inline]
+    fn additive_stages(
+        &mut self,
+        model: &Model,
+        d: &Discrete,
+        h: f64,
+        s: &SlipCoupling,
+    ) -> Result<(ContactState, State), SingularMassMatrix> {
+        let hkf = h * s.kf;
+        // gᵀZ_i = gᵀR_i / (1 − hγ k_f gᵀb); gᵀb < 0, so the divisor is above 1.
+        let divisor = 1.0 - X_GAMMA * hkf * s.gb;
+        let y = self.y;
+        // σ_j = gᵀZ_j: the implicit part of stage j is f_I(Y_j) = k_f b σ_j.
+        let mut sigma = [0.0f64; 6];
+        for i in 1..6 {
+            let mut r = State::zeros();
+            let mut implicit = 0.0;
+            for j in 0..i {
+                r += self.k[j] * (h * X_E[i][j]);
+                implicit += (X_I[i][j] - X_E[i][j]) * sigma[j];
+            }
+            r += s.b * (hkf * implicit);
+            let gr = s.g.dot(&r);
+            sigma[i] = gr / divisor;
+            let z = r + s.b * (X_GAMMA * hkf * sigma[i]);
+            model.rhs_into(&(y + z), d, &mut self.k[i])?;
+        }
+        let k = &self.k;
+        let mut step = State::zeros();
+        let mut error = State::zeros();
+        for j in 0..6 {
+            step += k[j] * (h * X_B[j]);
+            error += k[j] * (h * (X_B[j] - X_D[j]));
+        }
+        self.y_trial = y + step;
+        // The estimate's component along the slip mode is what the mode's own relaxation
+        // removes within the step: filtered by (I − hγ J_s)⁻¹ as for stiff implicit methods.
+        let ge = s.g.dot(&error) / divisor;
+        error += s.b * (X_GAMMA * hkf * ge);
+        let end = model.rhs_and_contact_into(&self.y_trial, d, &mut self.k[STAGES - 1])?;
+        Ok((end, error))
+    }
+
     /// Estimated local error of the step of length `h` whose stages are in `self.k`.
     #[inline]
     fn error_estimate(&self, h: f64) -> State {
@@ -531,13 +730,17 @@ impl Stepper {
         (k[0] * E1 + k[2] * E3 + k[3] * E4 + k[4] * E5 + k[5] * E6 + k[6] * E7) * h
     }
 
-    /// Takes the step tried (ending on `landing` when given) and chooses the next step.
-    fn accept(&mut self, h: f64, err: f64, landing: Option<f64>) {
+    /// Takes the step tried (ending on `landing` when given, on contact `end`) and chooses the
+    /// next step.
+    fn accept(&mut self, h: f64, err: f64, landing: Option<f64>, end: &ContactState) {
         self.t = landing.unwrap_or(self.t + h);
         self.y_start = self.y;
         self.y = self.y_trial;
+        self.contact = *end;
         self.stats.accepted += 1;
-        let fac = (err.max(ERROR_FLOOR).powf(ALPHA) / self.err_old.powf(BETA) / SAFETY)
+        self.stats.additive += u64::from(self.method == Method::Additive);
+        let alpha = self.method.exponents().0;
+        let fac = (err.max(ERROR_FLOOR).powf(alpha) / self.err_old.powf(BETA) / SAFETY)
             .clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
         let mut h_new = h / fac;
         if self.rejected_last {
@@ -721,5 +924,137 @@ mod tests {
         let e = s.step(&m, &d, &tol, 1.0, 1e-3, |h, _| Some(0.05 * h));
         assert_eq!(e, Err(StepError::StepSizeUnderflow { h: 0.05 * 1e-5 }));
         assert_eq!(s.time(), 0.0);
+    }
+
+    #[test]
+    fn the_additive_tableaus_meet_the_order_conditions() {
+        // Shared nodes and weights: every order-4 condition of an additive pair with the two
+        // matrices in every position, and the order-3 conditions of the embedded weights. A
+        // mistyped coefficient fails one of them by far more than rounding.
+        let c: Vec<f64> = (0..6).map(|i| X_E[i].iter().sum()).collect();
+        for i in 0..6 {
+            let ci: f64 = X_I[i].iter().sum();
+            assert!((ci - c[i]).abs() < 1e-14, "row {i}: {ci} vs {}", c[i]);
+        }
+        let dot = |w: &[f64; 6], v: &[f64]| -> f64 { (0..6).map(|i| w[i] * v[i]).sum() };
+        let times = |a: &[[f64; 6]; 6], v: &[f64]| -> Vec<f64> {
+            (0..6)
+                .map(|i| (0..6).map(|j| a[i][j] * v[j]).sum())
+                .collect()
+        };
+        let pow = |k: i32| -> Vec<f64> { c.iter().map(|x| x.powi(k)).collect() };
+        let close = |got: f64, want: f64, what: &str| {
+            assert!((got - want).abs() < 1e-12, "{what}: {got} vs {want}");
+        };
+        for (w, order, name) in [(&X_B, 4, "b"), (&X_D, 3, "d")] {
+            close(w.iter().sum(), 1.0, name);
+            close(dot(w, &c), 0.5, name);
+            close(dot(w, &pow(2)), 1.0 / 3.0, name);
+            for a in [&X_E, &X_I] {
+                close(dot(w, &times(a, &c)), 1.0 / 6.0, name);
+            }
+            if order == 4 {
+                close(dot(w, &pow(3)), 0.25, name);
+                for a in [&X_E, &X_I] {
+                    let ac = times(a, &c);
+                    let cac: Vec<f64> = (0..6).map(|i| c[i] * ac[i]).collect();
+                    close(dot(w, &cac), 1.0 / 8.0, name);
+                    close(dot(w, &times(a, &pow(2))), 1.0 / 12.0, name);
+                    for a2 in [&X_E, &X_I] {
+                        close(dot(w, &times(a, &times(a2, &c))), 1.0 / 24.0, name);
+                    }
+                }
+            }
+        }
+        // The implicit part is stiffly accurate: its last row is the weights.
+        assert_eq!(X_I[5], X_B);
+    }
+
+    /// The reference machine at rest at the bottom of the bore under a load `load` \[N\]
+    /// (AMB force down plus the weight) on a rigid support, the journal rolling on the race at
+    /// `spin` \[rad/s\]: model, inputs and state, in a permanent contact.
+    fn rolling(load: f64, spin: f64, friction: f64) -> (Model, Discrete, State) {
+        let p = PlantParams {
+            friction_coefficient: friction,
+            unbalance: 1e-6,
+            rigid_support: true,
+            ..Default::default()
+        };
+        let m = Model::new(&p);
+        let d = Discrete {
+            amb_fx: 0.0,
+            amb_fy: -(load - p.rotor_mass * p.gravity),
+            impact_velocity: p.min_impact_velocity,
+            race_locked: false,
+        };
+        let c = p.clearance;
+        let mut y = State::zeros();
+        y[IY] = -(c + (load / p.contact_stiffness).powf(1.0 / p.contact_exponent));
+        y[IW] = spin;
+        // Rolling with a small slip, 0.2 v0.
+        y[IWI] = (spin * p.journal_radius - 0.2 * p.friction_regularization_velocity)
+            / (p.journal_radius + c);
+        y[ITI] = p.ambient_temperature;
+        y[ITR] = p.ambient_temperature;
+        (m, d, y)
+    }
+
+    /// `steps` additive steps of `h` from `y` (each linearised at its own start).
+    fn additive_steps(m: &Model, d: &Discrete, y: State, h: f64, steps: usize) -> State {
+        let mut s = Stepper::new(y, h);
+        for _ in 0..steps {
+            let cs = m.rhs_and_contact_into(&s.y, d, &mut s.k[0]).unwrap();
+            let coupling = m.slip_coupling(&s.y, d, &cs).expect("in rolling contact");
+            s.additive_stages(m, d, h, &coupling).unwrap();
+            s.y = s.y_trial;
+        }
+        s.y
+    }
+
+    #[test]
+    fn the_additive_pair_is_fourth_order_where_the_slip_is_not_stiff() {
+        // A light load and friction: the slip relaxes slowly, every method is accurate, and
+        // the additive steps converge to the explicit reference at order 4 (halving the step
+        // divides the error over a fixed time by about 16).
+        let (m, d, y) = rolling(100.0, 1000.0, 0.01);
+        let t = 4e-4;
+        let reference = fixed_steps(&m, &d, y, t / 4000.0, 4000);
+        let error = |n: usize| {
+            let e = additive_steps(&m, &d, y, t / n as f64, n) - reference;
+            e[IVY].abs() / 1e-3 + e[IWI].abs()
+        };
+        let (e1, e2) = (error(4), error(8));
+        let ratio = e1 / e2;
+        assert!(
+            ratio > 10.0 && ratio < 40.0,
+            "ratio {ratio}, e1 {e1}, e2 {e2}"
+        );
+    }
+
+    #[test]
+    fn an_additive_step_far_beyond_the_explicit_limit_relaxes_the_slip() {
+        // A heavy load and high friction: the slip relaxes at millions per second. Steps of a
+        // thousand relaxation times leave it near its rolling value; the explicit pair at the
+        // same steps throws it out of the rolling band into a spurious sliding (the saturating
+        // friction keeps it from growing further).
+        let (m, d, y) = rolling(5000.0, 1250.0, 0.8);
+        let slip = |y: &State| m.contact(y, &d).slip_velocity;
+        let cs = m.contact(&y, &d);
+        let rate = m.slip_coupling(&y, &d, &cs).unwrap().rate();
+        let h = 1000.0 / rate;
+        assert!(rate > 1e6 && h < 1e-3, "rate {rate} 1/s");
+        let implicit = additive_steps(&m, &d, y, h, 5);
+        let v0 = PlantParams::default().friction_regularization_velocity;
+        assert!(
+            slip(&implicit).abs() < 0.2 * v0,
+            "slip {} m/s",
+            slip(&implicit)
+        );
+        let explicit = fixed_steps(&m, &d, y, h, 5);
+        assert!(
+            slip(&explicit).abs() >= 5.0 * v0,
+            "explicit slip {} m/s",
+            slip(&explicit)
+        );
     }
 }

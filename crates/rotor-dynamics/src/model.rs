@@ -139,6 +139,28 @@ pub(crate) struct ContactState {
     pub friction_power: f64,
 }
 
+/// The slip's stiff coupling at one state ([`Model::slip_coupling`]): the rank-one part
+/// `k_f · b gᵀ` of the Jacobian, and `gᵀb` (< 0: the slip relaxes at the rate `−k_f gᵀb`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SlipCoupling {
+    /// `∂F_t/∂v_slip` \[N·s/m\], > 0.
+    pub kf: f64,
+    /// `∂v_slip/∂y`.
+    pub g: State,
+    /// `∂ẏ/∂F_t`.
+    pub b: State,
+    /// `gᵀb` \[1/(kg)\]-like: the slip's acceleration per newton of friction, negative.
+    pub gb: f64,
+}
+
+impl SlipCoupling {
+    /// The relaxation rate of the slip, `−k_f gᵀb` \[1/s\].
+    #[inline]
+    pub fn rate(&self) -> f64 {
+        -self.kf * self.gb
+    }
+}
+
 /// Constants derived from the parameters once.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Model {
@@ -463,20 +485,9 @@ impl Model {
             dy[IW] = 0.0;
         } else {
             let q3 = -cs.friction_force * self.r - self.rotor_drag * w - me * self.g * ct;
-            let mm = Matrix3::new(
-                self.m,
-                0.0,
-                -me * st,
-                0.0,
-                self.m,
-                me * ct,
-                -me * st,
-                me * ct,
-                me * self.e + self.jc,
-            );
             let q = Vector3::new(q1, q2, q3);
-            let inverse = mm
-                .try_inverse()
+            let inverse = self
+                .inverse_mass(st, ct)
                 .ok_or(SingularMassMatrix { rotor_angle: th })?;
             let acc = inverse * q;
             dy[IVX] = acc[0];
@@ -499,6 +510,97 @@ impl Model {
         dy[ITR] =
             ((1.0 - self.beta) * cs.friction_power - self.gr * (y[ITR] - self.t_amb)) / self.cr;
         Ok(())
+    }
+
+    /// The friction's dependence on the slip, linearised at `y` with its contact `cs`: the
+    /// part of the Jacobian of the right-hand side that the slip relaxation makes stiff,
+    /// `J_s = k_f · b gᵀ` with `g = ∂v_slip/∂y`, `b = ∂ẏ/∂F_t` and `k_f = ∂F_t/∂v_slip`
+    /// (`docs/model.md`, section "Integration", "Stiff slip"). `None` out of contact or where
+    /// the friction does not rise with the slip (saturated, or the falling Stribeck branch).
+    #[inline]
+    pub fn slip_coupling(
+        &self,
+        y: &State,
+        d: &Discrete,
+        cs: &ContactState,
+    ) -> Option<SlipCoupling> {
+        if !cs.in_contact || cs.normal_force <= 0.0 {
+            return None;
+        }
+        let s = cs.slip_velocity;
+        let x = s / self.v0;
+        if x.abs() > 19.1 {
+            return None;
+        }
+        let th = x.tanh();
+        let mut mu = self.mu;
+        let mut dmu = 0.0;
+        if self.stribeck_extra != 0.0 {
+            let q = s / self.vs;
+            let e = (-q * q).exp();
+            mu *= 1.0 + self.stribeck_extra * e;
+            dmu = self.mu * self.stribeck_extra * e * (-2.0 * q / self.vs);
+        }
+        if self.mu_t != 0.0 {
+            let f = (1.0 + self.mu_t * (y[ITI] - self.t_amb)).max(0.0);
+            mu *= f;
+            dmu *= f;
+        }
+        let kf = cs.normal_force * (dmu * th + mu * (1.0 - th * th) / self.v0);
+        // Also refuses a NaN.
+        if kf.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        let (sa, ca) = (cs.ny, cs.nx);
+        let mut g = State::zeros();
+        let mut b = State::zeros();
+        // v_slip = (v − v_h)·t + Ω r − ω_i R_i, t = (−sin α, cos α).
+        g[IVX] = -sa;
+        g[IVY] = ca;
+        g[IW] = self.r;
+        // The force on the rotor is −F_t t and its moment −F_t r.
+        if self.constant_speed {
+            b[IVX] = sa / self.m;
+            b[IVY] = -ca / self.m;
+        } else {
+            let (st, ct) = y[ITH].sin_cos();
+            let acc = self.inverse_mass(st, ct)? * Vector3::new(sa, -ca, -self.r);
+            b[IVX] = acc[0];
+            b[IVY] = acc[1];
+            b[IW] = acc[2];
+        }
+        if !self.rigid_support {
+            g[IVXH] = sa;
+            g[IVYH] = -ca;
+            b[IVXH] = -sa / self.mh;
+            b[IVYH] = ca / self.mh;
+        }
+        if !d.race_locked {
+            let ri = self.r + cs.effective_clearance;
+            g[IWI] = -ri;
+            b[IWI] = ri / self.ji;
+        }
+        let gb = g.dot(&b);
+        Some(SlipCoupling { kf, g, b, gb })
+    }
+
+    /// The inverse of the rotor's mass matrix at the rotor angle whose sine and cosine are
+    /// `st`, `ct`; `None` if it is singular.
+    #[inline]
+    fn inverse_mass(&self, st: f64, ct: f64) -> Option<Matrix3<f64>> {
+        let me = self.m * self.e;
+        Matrix3::new(
+            self.m,
+            0.0,
+            -me * st,
+            0.0,
+            self.m,
+            me * ct,
+            -me * st,
+            me * ct,
+            me * self.e + self.jc,
+        )
+        .try_inverse()
     }
 
     /// Mechanical energy: rotor kinetic + gravity potential, housing kinetic + support

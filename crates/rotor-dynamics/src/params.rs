@@ -191,6 +191,11 @@ pub struct PlantParams {
     /// extension; `false`: every communication point ends an integrator step, the stepping of
     /// earlier versions. See `docs/model.md`, section "Communication points".
     pub dense_output: bool,
+    /// `true` (default): a step that the friction's relaxation of the slip would limit is a
+    /// linearly implicit Rosenbrock–W step; `false`: every step is explicit (Dormand–Prince),
+    /// the reference the implicit steps are checked against. See `docs/model.md`, section
+    /// "Stiff slip".
+    pub implicit_slip: bool,
 
     // ---------------------------------------------------------------- orbit truth
     /// Length of the trailing window over which `orbit_truth` is decided \[s\],
@@ -293,6 +298,7 @@ impl Default for PlantParams {
             min_step: 1e-12,
             max_steps: 50_000_000,
             dense_output: true,
+            implicit_slip: true,
             truth_window: 0.1,
             truth_duty_threshold: 0.9,
             truth_whirl_turns: 1.0,

@@ -61,8 +61,9 @@ use crate::rng::NoiseRng;
 use crate::truth::{TruthRule, TruthWindow, WindowStats};
 
 /// Serialisation format version of [`Plant`]. 2: derived constants are no longer saved. 3: the
-/// inputs for the next step and the pending dense step are saved.
-pub const SNAPSHOT_FORMAT: u32 = 3;
+/// inputs for the next step and the pending dense step are saved. 4: the step statistics count
+/// the additive (slip-implicit) steps.
+pub const SNAPSHOT_FORMAT: u32 = 4;
 
 /// Steps per shortest contact period allowed across a change of contact state.
 const STEPS_PER_CONTACT_PERIOD: f64 = 50.0;
@@ -272,7 +273,9 @@ impl Settings {
     /// Everything derived from the parameters (which are not validated here).
     fn derive(params: PlantParams) -> Settings {
         let model = Model::new(&params);
-        let tolerances = Tolerances::new(&model, params.abs_tol, params.rel_tol, params.min_step);
+        let mut tolerances =
+            Tolerances::new(&model, params.abs_tol, params.rel_tol, params.min_step);
+        tolerances.implicit_slip = params.implicit_slip;
         let t_rotor = TAU / model.contact_frequency();
         let t_housing = if model.rigid_support {
             f64::INFINITY

@@ -135,8 +135,9 @@ fn another_snapshot_format_is_refused() {
     saved["format"] = json!(1);
     let e = serde_json::from_value::<Plant>(saved).unwrap_err();
     assert!(
-        e.to_string()
-            .contains("plant snapshot format 1 is not supported, expected 3"),
+        e.to_string().contains(&format!(
+            "plant snapshot format 1 is not supported, expected {SNAPSHOT_FORMAT}"
+        )),
         "{e}"
     );
 }

@@ -1,10 +1,18 @@
 //! Runs a reference scenario and writes its outputs as CSV, or reports real-time factors.
 //!
 //! ```text
-//! cargo run --release -p rotor-dynamics --example scenario -- <name> <out.csv> [sample_dt_s]
+//! cargo run --release -p rotor-dynamics --example scenario -- <name> <out.csv> [sample_dt_s] [json_overrides]
 //! cargo run --release -p rotor-dynamics --example scenario -- --list
 //! cargo run --release -p rotor-dynamics --example scenario -- --rtf [communication_step_s]
+//! cargo run --release -p rotor-dynamics --example scenario -- --summary [name] [json_overrides]
 //! ```
+//!
+//! `--summary` runs each scenario (or the one named, with the parameters of the JSON object
+//! given merged over its own) at 0.1 ms communication points and prints the extremes the
+//! scenario pages quote: the largest housing travel on its support, measured rotor radius,
+//! penetration and contact force, with their times, the whirl frequency (contact-angle
+//! travel over the truth window) at the largest force, and the `model_validity` bits seen
+//! with the first time one was.
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -13,14 +21,14 @@ use std::time::Instant;
 use fixtures::scenarios;
 use rotor_dynamics::{Plant, PlantParams};
 
-fn run_csv(name: &str, out: &str, dt: f64) -> Result<(), String> {
+fn run_csv(name: &str, out: &str, dt: f64, overrides: Option<&str>) -> Result<(), String> {
     let sc = scenarios::by_name(name).ok_or_else(|| {
         format!(
             "unknown scenario `{name}`; expected one of {:?}",
             scenarios::names()
         )
     })?;
-    let mut plant = Plant::new(sc.params()).map_err(|e| e.to_string())?;
+    let mut plant = Plant::new(scenario_params(&sc, overrides)?).map_err(|e| e.to_string())?;
     let file = std::fs::File::create(out).map_err(|e| format!("cannot create {out}: {e}"))?;
     let mut w = std::io::BufWriter::new(file);
     writeln!(
@@ -125,6 +133,104 @@ fn rtf(step: f64) -> Result<(), String> {
     Ok(())
 }
 
+/// The scenario's parameters, with the keys of the JSON object `overrides` replacing its own.
+fn scenario_params(
+    sc: &scenarios::Scenario,
+    overrides: Option<&str>,
+) -> Result<PlantParams, String> {
+    let Some(o) = overrides else {
+        return Ok(sc.params());
+    };
+    let mut v: serde_json::Value =
+        serde_json::from_str(sc.params_json).map_err(|e| e.to_string())?;
+    let extra: serde_json::Value =
+        serde_json::from_str(o).map_err(|e| format!("json_overrides: {e}"))?;
+    let (Some(obj), Some(add)) = (v.as_object_mut(), extra.as_object()) else {
+        return Err("json_overrides: expected a JSON object".into());
+    };
+    obj.extend(add.clone());
+    serde_json::from_value(v).map_err(|e| format!("json_overrides: {e}"))
+}
+
+/// The extremes of one run, sampled at every communication point.
+#[derive(Default)]
+struct Extremes {
+    travel: (f64, f64),
+    radius: (f64, f64),
+    penetration: (f64, f64),
+    force: (f64, f64),
+    /// Whirl frequency over the truth window at the largest force \[Hz\].
+    whirl_at_peak: f64,
+    /// `model_validity` bits seen, and the first time any was.
+    validity: u8,
+    first_invalid: Option<f64>,
+}
+
+fn keep_max(slot: &mut (f64, f64), value: f64, t: f64) {
+    if value > slot.0 {
+        *slot = (value, t);
+    }
+}
+
+fn summary(only: Option<&str>, overrides: Option<&str>) -> Result<(), String> {
+    let dt = 1e-4;
+    println!(
+        "{:<30} {:>16} {:>16} {:>16} {:>16} {:>9} {:>9}",
+        "scenario",
+        "travel/c @ t",
+        "radius/c @ t",
+        "penetr./c @ t",
+        "force kN @ t",
+        "whirl Hz",
+        "validity"
+    );
+    for sc in scenarios::all() {
+        if only.is_some_and(|n| n != sc.name) {
+            continue;
+        }
+        let params = scenario_params(&sc, overrides)?;
+        let c = params.worn_clearance();
+        let mut plant = Plant::new(params).map_err(|e| e.to_string())?;
+        let mut ex = Extremes::default();
+        let n = (sc.stop_time / dt).round() as usize;
+        for i in 1..=n {
+            let t = i as f64 * dt;
+            plant
+                .advance_to(t)
+                .map_err(|e| format!("{}: {e}", sc.name))?;
+            let o = plant.outputs();
+            keep_max(&mut ex.travel, o.tdb_x.hypot(o.tdb_y) / c, t);
+            keep_max(&mut ex.radius, o.x_true.hypot(o.y_true) / c, t);
+            keep_max(&mut ex.penetration, o.penetration / c, t);
+            if o.contact_force / 1e3 > ex.force.0 {
+                let window = plant.params().truth_window.min(t);
+                ex.whirl_at_peak = o.contact_angle_travel / (std::f64::consts::TAU * window);
+            }
+            keep_max(&mut ex.force, o.contact_force / 1e3, t);
+            if o.model_validity != 0 && ex.first_invalid.is_none() {
+                ex.first_invalid = Some(t);
+            }
+            ex.validity |= o.model_validity;
+        }
+        let cell = |(v, t): (f64, f64)| format!("{v:>8.3} @ {t:<5.3}");
+        let validity = match ex.first_invalid {
+            Some(t) => format!("{} @ {t:.3}", ex.validity),
+            None => "0".into(),
+        };
+        println!(
+            "{:<30} {:>16} {:>16} {:>16} {:>16} {:>9.0} {:>9}",
+            sc.name,
+            cell(ex.travel),
+            cell(ex.radius),
+            cell(ex.penetration),
+            cell(ex.force),
+            ex.whirl_at_peak,
+            validity
+        );
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
@@ -139,13 +245,18 @@ fn main() -> ExitCode {
             step.map_err(|e| format!("communication step: {e}"))
                 .and_then(rtf)
         }
+        Some("--summary") => summary(
+            args.get(1).map(String::as_str),
+            args.get(2).map(String::as_str),
+        ),
         Some(name) if args.len() >= 2 => {
             let dt = args.get(2).map_or(Ok(1e-4), |s| s.parse::<f64>());
             dt.map_err(|e| format!("sample_dt_s: {e}"))
-                .and_then(|dt| run_csv(name, &args[1], dt))
+                .and_then(|dt| run_csv(name, &args[1], dt, args.get(3).map(String::as_str)))
         }
         _ => Err(
-            "usage: scenario <name> <out.csv> [sample_dt_s] | --list | --rtf [communication_step_s]"
+            "usage: scenario <name> <out.csv> [sample_dt_s] [json_overrides] | --list | --rtf [communication_step_s] \
+             | --summary [name] [json_overrides]"
                 .into(),
         ),
     };

@@ -67,6 +67,7 @@ pub mod params;
 pub mod plant;
 mod rng;
 pub mod truth;
+pub mod validity;
 
 pub use orbit_class::OrbitClass;
 pub use params::{ParamError, PlantParams};

@@ -54,8 +54,10 @@
 //!
 //! # Housing, race, thermal
 //!
-//! `m_h p̈_h = F_n n + F_t t − k_s p_h − c_s ṗ_h` (the static weight of the TDB is carried by
-//! the support preload and left out). `J_i ω̇_i = F_t R_i − c_d ω_i − μ_b F_n d_m/2 ·
+//! `m_h p̈_h = F_n n + F_t t − k_s p_h − c_s ṗ_h − F_s n_h` (the static weight of the TDB is
+//! carried by the support preload and left out), with the stop at the travel `s`: for
+//! `u = |p_h| − s > 0`, `n_h = p_h/|p_h|`, `F_s = max(0, k_st u + c_st min(1, u/u_r) u̇)`,
+//! `u_r = STOP_DAMPING_RAMP · s`, continuous at `u = 0` (the damping ramps in), else 0. `J_i ω̇_i = F_t R_i − c_d ω_i − μ_b F_n d_m/2 ·
 //! tanh(ω_i R_i / v₀)`, `ω̇_i = 0` while seized. Heat: `P_f = |F_t v_slip|`, `β P_f` plus the
 //! race drag loss into the race node, `(1 − β) P_f` into the rotor sleeve node, both lose heat
 //! to ambient/housing through the conductances. Clearance:
@@ -88,6 +90,8 @@ pub(crate) const ITR: usize = 12;
 
 /// The thermally shrunk clearance never goes below this fraction of the cold clearance.
 pub const MIN_CLEARANCE_FRACTION: f64 = 0.05;
+/// The stop's damping ramps in over this fraction of `support_travel` of indentation.
+pub const STOP_DAMPING_RAMP: f64 = 0.01;
 
 /// The rotor's 3×3 mass matrix (of the rotor mass, unbalance and polar inertia) could not be
 /// inverted at this rotor angle `θ` \[rad\]: its determinant, `m² J_c` in exact arithmetic,
@@ -168,6 +172,12 @@ pub(crate) struct Model {
     pub mh: f64,
     pub ks: f64,
     pub cs: f64,
+    /// Radial travel of the housing to its stop \[m\].
+    pub travel: f64,
+    pub k_stop: f64,
+    pub c_stop: f64,
+    /// `1/(STOP_DAMPING_RAMP · travel)` \[1/m\].
+    pub stop_ramp: f64,
     pub t_amb: f64,
     pub ci: f64,
     pub cr: f64,
@@ -275,6 +285,10 @@ impl Model {
             mh: p.tdb_mass,
             ks: p.support_stiffness,
             cs: p.support_damping,
+            travel: p.support_travel,
+            k_stop: p.support_stop_stiffness,
+            c_stop: p.support_stop_damping,
+            stop_ramp: 1.0 / (STOP_DAMPING_RAMP * p.support_travel),
             t_amb: p.ambient_temperature,
             ci: p.race_heat_capacity,
             cr: p.rotor_heat_capacity,
@@ -484,10 +498,11 @@ impl Model {
             dy[IW] = acc[2];
         }
         if !self.rigid_support {
+            let (sx, sy) = self.stop_force(y);
             dy[IXH] = y[IVXH];
             dy[IYH] = y[IVYH];
-            dy[IVXH] = (-fcx - self.ks * y[IXH] - self.cs * y[IVXH]) / self.mh;
-            dy[IVYH] = (-fcy - self.ks * y[IYH] - self.cs * y[IVYH]) / self.mh;
+            dy[IVXH] = (-fcx - self.ks * y[IXH] - self.cs * y[IVXH] - sx) / self.mh;
+            dy[IVYH] = (-fcy - self.ks * y[IYH] - self.cs * y[IVYH] - sy) / self.mh;
         }
         if !d.race_locked {
             let ri = self.r + cs.effective_clearance;
@@ -501,8 +516,30 @@ impl Model {
         Ok(())
     }
 
+    /// Indentation of the housing into its stop, `|p_h| − s` \[m\] (negative: the gap left).
+    #[inline]
+    pub fn stop_indentation(&self, y: &State) -> f64 {
+        y[IXH].hypot(y[IYH]) - self.travel
+    }
+
+    /// The stop's force on the housing, pointing outward (`F_s n_h`; the housing feels its
+    /// negative) \[N\]; zero within the travel.
+    #[inline]
+    fn stop_force(&self, y: &State) -> (f64, f64) {
+        let rho = y[IXH].hypot(y[IYH]);
+        let u = rho - self.travel;
+        if u <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let (nx, ny) = (y[IXH] / rho, y[IYH] / rho);
+        let u_dot = y[IVXH] * nx + y[IVYH] * ny;
+        let ramp = (u * self.stop_ramp).min(1.0);
+        let f = (self.k_stop * u + self.c_stop * ramp * u_dot).max(0.0);
+        (f * nx, f * ny)
+    }
+
     /// Mechanical energy: rotor kinetic + gravity potential, housing kinetic + support
-    /// spring, race kinetic, contact spring (elastic part) \[J\].
+    /// spring + stop spring, race kinetic, contact spring (elastic part) \[J\].
     pub fn mechanical_energy(&self, y: &State, d: &Discrete) -> f64 {
         let (st, ct) = y[ITH].sin_cos();
         let w = y[IW];
@@ -512,6 +549,10 @@ impl Model {
         e += self.m * self.g * (y[IY] + self.e * st);
         e += 0.5 * self.mh * (y[IVXH] * y[IVXH] + y[IVYH] * y[IVYH]);
         e += 0.5 * self.ks * (y[IXH] * y[IXH] + y[IYH] * y[IYH]);
+        let u = self.stop_indentation(y);
+        if u > 0.0 && !self.rigid_support {
+            e += 0.5 * self.k_stop * u * u;
+        }
         e += 0.5 * self.ji * y[IWI] * y[IWI];
         let cs = self.contact(y, d);
         if cs.in_contact {

@@ -134,6 +134,31 @@ pub struct PlantParams {
     pub support_stiffness: f64,
     /// Support (housing/damper) damping `c_s` \[N·s/m\], range [0, 1e7]. Default 2e3.
     pub support_damping: f64,
+    /// Radial travel of the housing on its support at which it meets its stop \[m\], range
+    /// [1e-6, 1]. Default 1.5e-4: the radial gap of the cartridge's damper rings in its
+    /// housing bore, chosen so that clearance, travel and the contact's valid deflection
+    /// together stay inside the magnetic bearing's air gap of about twice the TDB clearance
+    /// (`docs/model.md`, section "Support").
+    pub support_travel: f64,
+    /// Stiffness of the stop the housing meets at `support_travel` \[N/m\], range
+    /// [1e4, 1e12]. Default 2e9 (steel housing shoulder, 20 times the support).
+    pub support_stop_stiffness: f64,
+    /// Damping of the stop \[N·s/m\], range [0, 1e7], ramped in over the first 1 % of
+    /// `support_travel` of the stop's indentation so that the stop force stays continuous.
+    /// Default 5e4 (damping ratio ≈ 0.4 of the TDB mass on the stop).
+    pub support_stop_damping: f64,
+
+    // ---------------------------------------------------------------- validity
+    /// Normal contact force up to which the Hertz law holds \[N\], range [1, 1e9]: the TDB's
+    /// static load rating, at which its most loaded contact reaches the elastic limit of
+    /// bearing steel (4.2 GPa). The contact deflection is valid up to
+    /// `(contact_load_limit / contact_stiffness)^(1/contact_exponent)`. Default 8.7e3 (the
+    /// point contact of steel with the default `contact_stiffness` at 4.2 GPa; 57 µm).
+    pub contact_load_limit: f64,
+    /// Highest race or rotor sleeve temperature for which the thermal model holds \[K\], range
+    /// [1, 2000]. Default 473.15 (200 °C, the upper end of the tempering temperatures of
+    /// through-hardened bearing steel: a race hotter than it softens).
+    pub temperature_limit: f64,
 
     // ---------------------------------------------------------------- thermal
     /// Ambient and housing temperature `T_amb` \[K\], range [1, 2000]. Default 293.15. It is
@@ -274,6 +299,11 @@ impl Default for PlantParams {
             tdb_mass: 2.0,
             support_stiffness: 1e8,
             support_damping: 2e3,
+            support_travel: 1.5e-4,
+            support_stop_stiffness: 2e9,
+            support_stop_damping: 5e4,
+            contact_load_limit: 8.7e3,
+            temperature_limit: 473.15,
             ambient_temperature: 293.15,
             initial_race_temperature: 293.15,
             initial_rotor_temperature: 293.15,

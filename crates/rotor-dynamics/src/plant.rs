@@ -35,7 +35,8 @@
 //! forces assumed, impact velocity, race lock), the AMB forces set for the next step, the
 //! pending step (its continuous extension, the communication time in it, the state there and
 //! the step control at its start), the unwrapped contact angle, the truth window's bins, the
-//! noise generator and the current noise draws. Everything derived from the parameters (model constants,
+//! noise generator, the current noise draws and the validity monitor (its excursions and the
+//! reasons that held since the last communication point). Everything derived from the parameters (model constants,
 //! tolerances, step limits, the truth rule) is rebuilt from them when it is deserialised,
 //! and the first stage of the next step is evaluated again from the state, so a restored
 //! plant continues bit for bit. The parameters come with the state, so a state always meets
@@ -59,10 +60,12 @@ use crate::model::{Model, N, State};
 use crate::params::{ParamError, PlantParams};
 use crate::rng::NoiseRng;
 use crate::truth::{TruthRule, TruthWindow, WindowStats};
+use crate::validity::{self, Limits, Monitor, Sample};
 
 /// Serialisation format version of [`Plant`]. 2: derived constants are no longer saved. 3: the
-/// inputs for the next step and the pending dense step are saved.
-pub const SNAPSHOT_FORMAT: u32 = 3;
+/// inputs for the next step and the pending dense step are saved. 4: the validity monitor is
+/// saved.
+pub const SNAPSHOT_FORMAT: u32 = 4;
 
 /// Steps per shortest contact period allowed across a change of contact state.
 const STEPS_PER_CONTACT_PERIOD: f64 = 50.0;
@@ -139,6 +142,9 @@ pub struct Outputs {
     pub contact_duty: f64,
     /// Span of the unwrapped contact angle over the truth window \[rad\].
     pub contact_angle_span: f64,
+    /// Where the laws held since the previous communication point: 0 valid, else the bits of
+    /// the reasons ([`validity::HERTZ`], [`validity::STOP`], [`validity::TEMPERATURE`]).
+    pub model_validity: u8,
     /// Net contact-angle travel over the truth window \[rad\] (negative: backward whirl).
     pub contact_angle_travel: f64,
 }
@@ -266,6 +272,8 @@ struct Settings {
     /// Largest step allowed across a change of contact state \[s\].
     h_switch: f64,
     truth: TruthRule,
+    /// The ranges of the laws.
+    limits: Limits,
 }
 
 impl Settings {
@@ -286,12 +294,14 @@ impl Settings {
             params.truth_duty_threshold,
             params.truth_whirl_turns,
         );
+        let limits = Limits::new(&params);
         Settings {
             params,
             model,
             tolerances,
             h_switch,
             truth,
+            limits,
         }
     }
 
@@ -354,6 +364,8 @@ struct PlantState {
     rng: NoiseRng,
     noise_x: f64,
     noise_y: f64,
+    /// The excursions beyond the ranges of the laws.
+    validity: Monitor,
     /// The contact at the communication time (derived from the state, not saved).
     #[serde(skip)]
     contact: ContactState,
@@ -487,9 +499,12 @@ impl Plant {
             rng,
             noise_x: p.sensor_noise_std * nx,
             noise_y: p.sensor_noise_std * ny,
+            validity: Monitor::default(),
             contact,
         };
-        Ok(Plant { settings, state })
+        let mut plant = Plant { settings, state };
+        plant.sample_validity(0.0, &y, &contact);
+        Ok(plant)
     }
 
     /// The parameters the plant was built with.
@@ -607,6 +622,9 @@ impl Plant {
                 "0 rad/s: the race is locked".into(),
             );
         }
+        s.validity
+            .check()
+            .or_else(|(name, value, expected)| refuse(name, value, expected))?;
         s.truth
             .check(&self.settings.truth, t)
             .or_else(|(name, value, expected)| refuse(name, value, expected))
@@ -733,6 +751,7 @@ impl Plant {
             }
         }
         if t_end > t0 {
+            self.state.validity.begin_interval();
             self.integrate(t_end)?;
             // One new noise sample per new communication time (none for a repeated time).
             let (nx, ny) = self.state.rng.normal_pair();
@@ -764,14 +783,15 @@ impl Plant {
                 let (t, start) = (p.t, self.state.contact.in_contact);
                 p.t = t_end;
                 p.y = y;
-                self.record(t, t_end - t, start, &end);
+                self.record(t, t_end - t, start, &end, &y);
                 self.state.contact = end;
                 return Ok(());
             }
             // The rest of the pending step.
             let (t, end) = (p.t, p.end);
             self.state.pending = None;
-            self.record(t, t_front - t, self.state.contact.in_contact, &end);
+            let y = *self.state.stepper.state();
+            self.record(t, t_front - t, self.state.contact.in_contact, &end, &y);
             self.state.contact = end;
         }
         let dense = self.settings.params.dense_output && !changed;
@@ -848,7 +868,8 @@ impl Plant {
                     return Ok(());
                 }
                 if run != Run::Replay {
-                    self.record(accepted.t0, accepted.h, start.in_contact, &accepted.end);
+                    let y = *self.state.stepper.state();
+                    self.record(accepted.t0, accepted.h, start.in_contact, &accepted.end, &y);
                 }
                 start = accepted.end;
                 self.state.contact = start;
@@ -875,7 +896,7 @@ impl Plant {
         let step = self.state.stepper.dense(accepted);
         let y = step.at(t);
         let end = self.settings.model.contact(&y, &self.state.disc);
-        self.record(accepted.t0, t - accepted.t0, start.in_contact, &end);
+        self.record(accepted.t0, t - accepted.t0, start.in_contact, &end, &y);
         self.state.contact = end;
         self.state.pending = Some(Pending {
             step,
@@ -888,8 +909,9 @@ impl Plant {
 
     /// Follows the contact angle to contact `end` and adds the time from `t0` for `dt` to the
     /// truth window, in contact for the part the trapezoid of the contact at its two ends
-    /// gives.
-    fn record(&mut self, t0: f64, dt: f64, start_in_contact: bool, end: &ContactState) {
+    /// gives; samples the validity at the end, state `y`.
+    fn record(&mut self, t0: f64, dt: f64, start_in_contact: bool, end: &ContactState, y: &State) {
+        self.sample_validity(t0 + dt, y, end);
         let in_contact = f64::from(u8::from(start_in_contact) + u8::from(end.in_contact));
         let contact_dt = dt * 0.5 * in_contact;
         self.state.angle.follow(end);
@@ -897,6 +919,40 @@ impl Plant {
         self.state
             .truth
             .record(&self.settings.truth, t0 + 0.5 * dt, dt, contact_dt, angle);
+    }
+
+    /// Samples the ranges of the laws at time `t`, state `y` with contact `cs`.
+    fn sample_validity(&mut self, t: f64, y: &State, cs: &ContactState) {
+        let sample = Sample {
+            t,
+            deflection: cs.penetration,
+            travel: y[IXH].hypot(y[IYH]),
+            temperature: y[ITI].max(y[ITR]),
+        };
+        self.state.validity.sample(&self.settings.limits, &sample);
+    }
+
+    /// Excursions beyond the ranges of the laws entered so far, per reason in bit order: pass
+    /// them to [`Plant::validity_warnings`] later to hear of the new ones.
+    pub fn validity_counts(&self) -> [u32; 3] {
+        self.state.validity.counts()
+    }
+
+    /// One warning per reason with excursions entered since `counts` (from
+    /// [`Plant::validity_counts`]): its time, value and limit.
+    pub fn validity_warnings(
+        &self,
+        counts: [u32; 3],
+    ) -> impl Iterator<Item = validity::Warning> + '_ {
+        self.state
+            .validity
+            .warnings_since(&self.settings.limits, counts)
+    }
+
+    /// The excursions of one reason ([`validity::HERTZ`], [`validity::STOP`],
+    /// [`validity::TEMPERATURE`]) since t = 0.
+    pub fn validity_excursion(&self, reason: u8) -> validity::Excursion {
+        self.state.validity.excursion(reason)
     }
 
     /// The plant's error for a failed step at the current time.
@@ -982,6 +1038,7 @@ impl Plant {
             contact_duty: ws.duty,
             contact_angle_span: ws.angle_span,
             contact_angle_travel: ws.angle_travel,
+            model_validity: self.state.validity.code(),
         }
     }
 }
@@ -1120,6 +1177,7 @@ mod sensor_and_wear_tests {
             contact_duty,
             contact_angle_span,
             contact_angle_travel,
+            model_validity,
         } = *o;
         let mut v: Vec<u64> = [
             x_true,
@@ -1149,6 +1207,7 @@ mod sensor_and_wear_tests {
         .collect();
         v.push(in_contact as u64);
         v.push(orbit_truth.code() as u64);
+        v.push(model_validity as u64);
         v
     }
 

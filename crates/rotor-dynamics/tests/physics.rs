@@ -308,3 +308,79 @@ fn an_input_change_at_a_communication_point_acts_exactly_from_that_point() {
         assert_eq!(went_past, dense_output, "a step was pending at t_k");
     }
 }
+
+/// A hard drop onto a soft support with a close stop: frictionless, elastic contact, no
+/// support or stop damping.
+fn stop_drop(support_travel: f64) -> PlantParams {
+    PlantParams {
+        unbalance: 1e-5,
+        initial_speed: 100.0,
+        friction_coefficient: 0.0,
+        restitution: 1.0,
+        support_stiffness: 1e6,
+        support_damping: 0.0,
+        support_travel,
+        support_stop_stiffness: 1e9,
+        support_stop_damping: 0.0,
+        rotor_drag_coefficient: 0.0,
+        race_viscous_drag: 0.0,
+        race_load_drag_coefficient: 0.0,
+        initial_vx: 0.05,
+        initial_vy: -0.3,
+        rel_tol: 1e-10,
+        abs_tol: 1e-13,
+        ..Default::default()
+    }
+}
+
+/// The largest housing travel of a 0.1 s run, and the worst energy drift of it.
+fn travel_and_drift(params: PlantParams) -> (f64, f64) {
+    let mut p = Plant::new(params).unwrap();
+    let e0 = p.mechanical_energy();
+    let (mut travel, mut drift): (f64, f64) = (0.0, 0.0);
+    run(&mut p, 0.1, 1e-5, |p| {
+        let o = p.outputs();
+        travel = travel.max(o.tdb_x.hypot(o.tdb_y));
+        drift = drift.max((p.mechanical_energy() - e0).abs());
+    });
+    (travel, drift)
+}
+
+#[test]
+fn a_drop_into_the_housing_stop_stays_bounded_and_keeps_its_energy() {
+    let s = 2e-5;
+    let params = stop_drop(s);
+    let scale = params.rotor_mass * params.gravity * params.clearance;
+    // Without the stop the housing goes far beyond it …
+    let (free, _) = travel_and_drift(stop_drop(1.0));
+    assert!(
+        free > 5.0 * s,
+        "the drop must drive the housing beyond {s} m: {free} m"
+    );
+    // … with it, it stays at the stop, indenting it by little more than the rotor's kinetic
+    // energy allows, and the stop's spring keeps the energy balance closed.
+    let (travel, drift) = travel_and_drift(params.clone());
+    let v2 = 0.05f64.powi(2) + 0.3f64.powi(2);
+    let bound = s + (params.rotor_mass * v2 / params.support_stop_stiffness).sqrt();
+    assert!(travel > s, "the housing must reach its stop: {travel} m");
+    assert!(travel < bound, "travel {travel} m beyond {bound} m");
+    assert!(
+        drift < 1e-4 * scale,
+        "energy drift {drift} J vs m g c = {scale} J"
+    );
+    // With damping the stop takes energy out, never puts any in.
+    let mut p = Plant::new(PlantParams {
+        support_stop_damping: 2e4,
+        ..params
+    })
+    .unwrap();
+    let mut last = p.mechanical_energy();
+    let mut stop_hits = 0;
+    run(&mut p, 0.1, 1e-5, |p| {
+        let e = p.mechanical_energy();
+        assert!(e <= last + 1e-7 * scale, "energy rose by {} J", e - last);
+        last = e;
+        stop_hits = p.validity_excursion(rotor_dynamics::validity::STOP).count;
+    });
+    assert!(stop_hits >= 1);
+}

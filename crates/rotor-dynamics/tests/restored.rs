@@ -38,11 +38,13 @@ fn the_saved_state_is_the_parameters_and_what_evolves() {
     assert_eq!(
         keys(state),
         [
-            "angle", "disc", "inputs", "noise_x", "noise_y", "pending", "rng", "stepper", "truth"
+            "angle", "disc", "inputs", "noise_x", "noise_y", "pending", "rng", "stepper", "truth",
+            "validity"
         ]
     );
     assert_eq!(keys(&state["stepper"]), ["err_old", "h", "stats", "t", "y"]);
     assert_eq!(keys(&state["truth"]), ["bins", "current"]);
+    assert_eq!(keys(&state["validity"]), ["excursions", "now", "since"]);
     // The first call ends a step on its time (the inputs changed); the next reads its time
     // from a step that goes past it, and that step is saved with the control at its start.
     assert_eq!(state["pending"], Value::Null);
@@ -136,7 +138,7 @@ fn another_snapshot_format_is_refused() {
     let e = serde_json::from_value::<Plant>(saved).unwrap_err();
     assert!(
         e.to_string()
-            .contains("plant snapshot format 1 is not supported, expected 3"),
+            .contains("plant snapshot format 1 is not supported, expected 4"),
         "{e}"
     );
 }
@@ -192,6 +194,50 @@ fn an_altered_state_is_refused_with_what_does_not_fit() {
     // time.
     let (name, _) = refused_state(|s| s["params"]["truth_window"] = json!(1.0));
     assert_eq!(name, "truth window bin");
+    // A validity bit no reason has.
+    let (name, _) = refused_state(|s| s["state"]["validity"]["since"] = json!(8));
+    assert_eq!(name, "validity since");
+}
+
+#[test]
+fn a_restored_plant_continues_bit_for_bit_across_an_excursion() {
+    use rotor_dynamics::validity::HERTZ;
+    // A Hertz range that the drop's first impacts leave (about 1.5 kN at 8 ms): saved at
+    // every 0.1 ms point from before the first impact to after the third, the restored plant
+    // goes on as the original, its validity output and its excursions included.
+    let limited = PlantParams {
+        contact_load_limit: 300.0,
+        ..params()
+    };
+    let mut plant = Plant::new(limited).unwrap();
+    let mut seen_invalid = 0;
+    for saved in steps(&mut plant, 0.02, &[]) {
+        if saved.time() < 0.006 {
+            continue;
+        }
+        seen_invalid += u32::from(saved.outputs().model_validity & HERTZ != 0);
+        let mut original = saved.clone();
+        let mut restored: Plant =
+            serde_json::from_value(serde_json::to_value(&saved).unwrap()).unwrap();
+        restored.check_restored().unwrap();
+        assert_eq!(restored.outputs(), original.outputs());
+        let t_end = saved.time() + 1e-3;
+        let a = steps(&mut original, t_end, &[]);
+        let b = steps(&mut restored, t_end, &[]);
+        for (a, b) in a.iter().zip(&b) {
+            assert_eq!(a.outputs(), b.outputs(), "restored at {} s", saved.time());
+            assert_eq!(a.validity_excursion(HERTZ), b.validity_excursion(HERTZ));
+            assert_eq!(
+                serde_json::to_string(a).unwrap(),
+                serde_json::to_string(b).unwrap()
+            );
+        }
+    }
+    assert!(
+        seen_invalid > 3,
+        "the run must leave the Hertz range ({seen_invalid} points)"
+    );
+    assert!(plant.validity_excursion(HERTZ).count >= 2);
 }
 
 #[test]

@@ -236,6 +236,18 @@
       <Real start="0.0" min="-1e3" max="1e3" unit="rad"/></ScalarVariable>
     <!-- 92 --><ScalarVariable name="dense_output" valueReference="1064" causality="parameter" variability="fixed" description="true: the integrator keeps its own step across communication points while amb_force_x and amb_force_y stay the same, and a point inside a step is read from the step's Dormand–Prince continuous extension (within the integrator tolerance of stepping to it); false: every communication point ends an integrator step.">
       <Boolean start="true"/></ScalarVariable>
+    <!-- 93 --><ScalarVariable name="support_travel" valueReference="1065" causality="parameter" variability="fixed" description="Radial travel of the TDB housing on its support at which it meets its stop (the radial gap of the cartridge's damper rings in the housing bore). Beyond it the stop pushes back with support_stop_stiffness and support_stop_damping, and model_validity reports bit 2.">
+      <Real start="1.5e-4" min="1e-6" max="1" unit="m"/></ScalarVariable>
+    <!-- 94 --><ScalarVariable name="support_stop_stiffness" valueReference="1066" causality="parameter" variability="fixed" description="Stiffness of the housing's stop, acting on the travel beyond support_travel.">
+      <Real start="2e9" min="1e4" max="1e12" unit="N/m"/></ScalarVariable>
+    <!-- 95 --><ScalarVariable name="support_stop_damping" valueReference="1067" causality="parameter" variability="fixed" description="Damping of the housing's stop, ramped in over the first 1 % of support_travel of indentation so that the stop force is continuous.">
+      <Real start="5e4" min="0" max="1e7" unit="N.s/m"/></ScalarVariable>
+    <!-- 96 --><ScalarVariable name="contact_load_limit" valueReference="1068" causality="parameter" variability="fixed" description="Normal contact force up to which the Hertz law holds: the TDB's static load rating, at which its most loaded contact reaches the elastic limit of bearing steel (4.2 GPa). Deflections beyond (contact_load_limit / contact_stiffness)^(1/contact_exponent) set bit 1 of model_validity.">
+      <Real start="8700.0" min="1" max="1e9" unit="N"/></ScalarVariable>
+    <!-- 97 --><ScalarVariable name="temperature_limit" valueReference="1069" causality="parameter" variability="fixed" description="Highest race or rotor sleeve temperature for which the thermal model holds (tempering temperature of bearing steel); above it bit 4 of model_validity is set.">
+      <Real start="473.15" min="1" max="2000" unit="K"/></ScalarVariable>
+    <!-- 98 --><ScalarVariable name="model_validity" valueReference="125" causality="output" variability="discrete" description="Where the plant's laws held since the previous communication point: 0 valid, else the sum of the reasons: 1 contact deflection beyond the Hertz range (contact_load_limit), 2 housing at its stop (support_travel), 4 race or sleeve above temperature_limit">
+      <Integer/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -264,6 +276,7 @@
       <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
+      <Unknown index="98"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -291,6 +304,7 @@
       <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
+      <Unknown index="98"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -92,6 +92,11 @@ pub fn plant_params(p: &Parameters) -> PlantParams {
         sensor_gain_y: p.sensor_gain_y,
         sensor_runout: p.sensor_runout,
         sensor_runout_phase: p.sensor_runout_phase,
+        support_travel: p.support_travel,
+        support_stop_stiffness: p.support_stop_stiffness,
+        support_stop_damping: p.support_stop_damping,
+        contact_load_limit: p.contact_load_limit,
+        temperature_limit: p.temperature_limit,
     }
 }
 
@@ -121,6 +126,7 @@ fn write_outputs(vars: &mut Variables, o: &Outputs) {
     vars.contact_duty = o.contact_duty;
     vars.contact_angle_span = o.contact_angle_span;
     vars.contact_angle_travel = o.contact_angle_travel;
+    vars.model_validity = i32::from(o.model_validity);
 }
 
 /// The RotorTdb model: the plant and the experiment's start time.
@@ -179,8 +185,10 @@ impl FmuModel for RotorTdb {
                 vars.max_step, vars.max_steps
             )));
         }
-        // The outputs before the step are only needed to log what changed.
+        // The outputs before the step are only needed to log what changed; the excursions
+        // counted before it, to warn once of each new one.
         let before = log.enabled().then(|| self.plant.outputs());
+        let excursions = self.plant.validity_counts();
         self.plant.set_amb_force(vars.amb_force_x, vars.amb_force_y);
         match self.plant.advance_to(time + step - self.start_time) {
             Ok(()) => {}
@@ -191,6 +199,9 @@ impl FmuModel for RotorTdb {
         }
         let after = self.plant.outputs();
         write_outputs(vars, &after);
+        for warning in self.plant.validity_warnings(excursions) {
+            log.warning(format_args!("{warning}"));
+        }
         if let Some(before) = before {
             let t = time + step;
             if after.in_contact != before.in_contact {

@@ -46,7 +46,7 @@ fn plant(stop: Option<f64>, reals: &[(u32, f64)], ints: &[(u32, i32)]) -> Fmu {
 fn every_range_of_the_xml_is_enforced_at_set() {
     let walk = checks::every_range_is_enforced(API, GUID, &MODEL_INFO);
     // amb_force_x, amb_force_y and every parameter but the four Booleans.
-    assert_eq!(walk.variables, 62, "{walk:?}");
+    assert_eq!(walk.variables, 67, "{walk:?}");
 }
 
 /// Every parameter at each limit of its range initialises and steps, but for the limits that

@@ -357,3 +357,64 @@ fn states_with_a_step_pending_continue_bit_identically_through_input_changes() {
         assert_eq!(f.free_fmu_state(s), OK);
     }
 }
+
+#[test]
+fn an_excursion_beyond_the_hertz_range_warns_once_and_restores_bit_for_bit() {
+    const WARNING: i32 = 1;
+    // The drop's first impacts (about 1.5 kN) go beyond a Hertz range of 300 N.
+    let mut a = InstantiateArgs::new("plant", GUID);
+    a.logging_on = true;
+    let f = Fmu::instantiate_with(API, a).unwrap();
+    assert_eq!(
+        f.initialize(0.0, None, &[(vr::CONTACT_LOAD_LIMIT, 300.0)]),
+        OK
+    );
+    run(&f, 0, 50);
+    assert_eq!(f.get_integer(&[vr::MODEL_VALIDITY]).unwrap(), [0]);
+    let saved = f.get_fmu_state(None).unwrap();
+    f.take_log();
+    // Per step: the status, model_validity and the warnings logged.
+    let go = |f: &Fmu| {
+        let mut seen = Vec::new();
+        for k in 50..400 {
+            let status = f.do_step(k as f64 * H, H);
+            let validity = f.get_integer(&[vr::MODEL_VALIDITY]).unwrap()[0];
+            let warnings: Vec<String> = f
+                .take_log()
+                .into_iter()
+                .filter(|r| r.category == "logStatusWarning")
+                .map(|r| {
+                    assert_eq!(r.status, WARNING);
+                    r.message
+                })
+                .collect();
+            seen.push((status, validity, warnings));
+        }
+        seen
+    };
+    let first = go(&f);
+    let invalid_steps = first.iter().filter(|(_, v, _)| *v == 1).count();
+    let warned: Vec<&String> = first.iter().flat_map(|(_, _, w)| w).collect();
+    assert!(!warned.is_empty(), "the impacts must leave the Hertz range");
+    // Once per excursion, not once per step: far fewer warnings than invalid steps, each on a
+    // step that returned fmi2Warning and reports the reason, the others fmi2OK.
+    assert!(
+        invalid_steps > 2 * warned.len(),
+        "{invalid_steps} steps, {warned:?}"
+    );
+    for (status, validity, warnings) in &first {
+        assert_eq!(*status == WARNING, !warnings.is_empty());
+        assert!(*status == OK || *status == WARNING);
+        if !warnings.is_empty() {
+            assert_eq!(*validity, 1);
+        }
+    }
+    let w = warned[0];
+    assert!(
+        w.contains("t = 0.00") && w.contains("Hertz") && w.contains("e-6 m"),
+        "{w}"
+    );
+    // From the state saved before the excursions, the same steps, warnings included.
+    assert_eq!(f.set_fmu_state(saved), OK);
+    assert_eq!(go(&f), first);
+}

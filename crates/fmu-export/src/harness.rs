@@ -629,6 +629,7 @@ pub mod checks {
     use crate::{Api, Causality, ModelInfo, VarType, VariableInfo};
 
     const OK: i32 = 0;
+    const WARNING: i32 = 1;
     const DISCARD: i32 = 2;
     const ERROR: i32 = 3;
 
@@ -860,7 +861,9 @@ pub mod checks {
                         let begin = std::time::Instant::now();
                         for k in 0..steps {
                             match f.do_step(k as f64 * step, step) {
-                                OK => {}
+                                // A parameter at a limit may take the model beyond the range
+                                // of its laws: it warns and goes on.
+                                OK | WARNING => {}
                                 DISCARD => {
                                     assert_eq!(f.terminated(), Ok(true), "{} = {x}", v.name);
                                     break;

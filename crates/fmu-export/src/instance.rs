@@ -83,10 +83,13 @@ pub struct Instance<M: FmuModel> {
     slots: Vec<Slot<M>>,
 }
 
-/// Passes a model's events to the sink when `logEvents` is on.
+/// Passes a model's events to the sink when `logEvents` is on, its warnings when
+/// `logStatusWarning` is, and remembers that it warned.
 struct Events<'a> {
     sink: &'a dyn LogSink,
     on: bool,
+    warnings_on: bool,
+    warned: bool,
 }
 
 impl EventLog for Events<'_> {
@@ -97,6 +100,16 @@ impl EventLog for Events<'_> {
         if self.on {
             self.sink
                 .log(Status::Ok, Category::Events.name(), &message.to_string());
+        }
+    }
+    fn warning(&mut self, message: core::fmt::Arguments<'_>) {
+        self.warned = true;
+        if self.warnings_on {
+            self.sink.log(
+                Status::Warning,
+                Category::StatusWarning.name(),
+                &message.to_string(),
+            );
         }
     }
 }
@@ -576,17 +589,25 @@ impl<M: FmuModel> Instance<M> {
                     ),
                 );
         }
+        let on = |cat: Category| {
+            self.logging_on
+                && (self.categories[cat as usize] || self.categories[Category::All as usize])
+        };
         let mut events = Events {
             sink: &*self.sink,
-            on: self.logging_on
-                && (self.categories[Category::Events as usize]
-                    || self.categories[Category::All as usize]),
+            on: on(Category::Events),
+            warnings_on: on(Category::StatusWarning),
+            warned: false,
         };
         let model = self.model.as_mut().expect("StepComplete has a model");
         match model.do_step(&mut self.vars, t, h, &mut events) {
             Ok(StepOutcome::Completed) => {
                 self.time = end;
-                Status::Ok
+                if events.warned {
+                    Status::Warning
+                } else {
+                    Status::Ok
+                }
             }
             Ok(StepOutcome::Terminate(msg)) => {
                 self.terminated = true;

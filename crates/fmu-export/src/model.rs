@@ -34,11 +34,17 @@ impl Category {
     }
 }
 
-/// Where a model may report events while it steps (category `logEvents`). Formatting happens
-/// only when the category is enabled, so a silent run does not allocate.
+/// Where a model may report events while it steps (category `logEvents`) and warn (category
+/// `logStatusWarning`). Formatting happens only when the category is enabled, so a silent run
+/// does not allocate.
 pub trait EventLog {
+    /// Whether events are logged.
     fn enabled(&self) -> bool;
     fn event(&mut self, message: core::fmt::Arguments<'_>);
+    /// Warns: the step still completes, but `fmi2DoStep` returns `fmi2Warning` (FMI 2.0,
+    /// section 2.1.3: things are not quite right, the computation can go on), and the message
+    /// goes to the logger under `logStatusWarning` when that category is enabled.
+    fn warning(&mut self, message: core::fmt::Arguments<'_>);
 }
 
 /// What the importer told the FMU at instantiation.

@@ -32,6 +32,21 @@ def run_scenario(name, out_csv, dt):
     return data
 
 
+def run_summary(name):
+    """The extremes of the scenario from the example's `--summary`: housing travel, measured
+    radius and penetration over the worn clearance and the largest contact force [kN], each
+    with its time, and the model_validity bits seen with the first time one was."""
+    cmd = ["cargo", "run", "--release", "-q", "-p", "rotor-dynamics", "--example",
+           "scenario", "--", "--summary", name]
+    line = subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True,
+                          text=True).stdout.strip().splitlines()[-1]
+    f = line.split()
+    pair = lambda i: (float(f[i]), float(f[i + 2]))  # noqa: E731 (value @ time)
+    validity = (int(f[14]), float(f[16])) if len(f) > 15 else (0, None)
+    return {"travel": pair(1), "radius": pair(4), "penetration": pair(7), "force": pair(10),
+            "validity": validity}
+
+
 def span_stats(d, t0, t1, clearance):
     m = (d["t"] >= t0) & (d["t"] <= t1)
     x, y = d["x"][m], d["y"][m]
@@ -132,8 +147,22 @@ def markdown(index, results):
            "peak-to-peak x over c, dominant frequency of x (Hann-windowed FFT), dominant",
            "frequency of the full spectrum of x + i y (negative: backward whirl), contact duty",
            "(share of samples in contact) and the share of samples whose orbit_truth equals",
-           "the expected response.", ""]
-    for sc, params, stats in results:
+           "the expected response.", "",
+           "Extremes (sampled at every 0.1 ms point by the example's `--summary`): the housing's",
+           "travel on its support, the measured rotor radius and the contact penetration, each",
+           "over the worn clearance c, and the largest contact force, with their times;",
+           "`model_validity` is the set of reasons the plant's laws did not hold at some point",
+           "(1 Hertz range, 2 housing at its stop, 4 temperature above `temperature_limit`;",
+           "docs/model.md, section Validity), with the first time one did.", "",
+           "Where a scenario leaves the ranges: both dry-whip scenarios brake the rotor's spin",
+           "(about 16 kJ) with a seized race, half of it into a race node of 25 J/K, so the race",
+           "heats by about 300 K within the whip and passes `temperature_limit` (200 °C, where",
+           "bearing steel tempers) after 0.25 s (full_rub_seized_race) and 0.2 s after the",
+           "seizure (pendulum_to_full_rub_seizure). That is what a seized touchdown bearing",
+           "does, and why it is scrapped after such a drop; the mechanics stay inside their",
+           "ranges throughout (housing inside its travel, contact inside the Hertz range), and",
+           "the temperatures beyond 200 °C are the linear thermal model's estimate only.", ""]
+    for sc, params, stats, ex in results:
         out += [f"## {sc['name']} ({sc['purpose']})", "", sc["description"], "",
                 f"![{sc['name']}](scenarios/{sc['name']}.png)", "",
                 f"Stop time {sc['stop_time']} s; identifier clearance {sc['identifier_clearance']} m.",
@@ -149,6 +178,13 @@ def markdown(index, results):
                 f"{st['x_amplitude_over_c']:.2f} | {st['dominant_x_hz']:.1f} | "
                 f"{st['dominant_whirl_hz']:.1f} | {st['duty']:.2f} | "
                 f"{100 * st['truth'][span['code']]:.0f} % |")
+        code, first = ex["validity"]
+        seen = f"{code} from {first} s" if code else "0 throughout"
+        out += ["", "| housing travel/c | radius/c | penetration/c | force [kN] | "
+                "model_validity |", "| --- | --- | --- | --- | --- |",
+                f"| {ex['travel'][0]:.3f} at {ex['travel'][1]} s | {ex['radius'][0]:.3f} at "
+                f"{ex['radius'][1]} s | {ex['penetration'][0]:.3f} at {ex['penetration'][1]} s | "
+                f"{ex['force'][0]:.2f} at {ex['force'][1]} s | {seen} |"]
         out.append("")
     return "\n".join(out)
 
@@ -171,7 +207,7 @@ def main(argv: list[str] | None = None) -> int:
             stats = [(span, span_stats(d, span["from"], span["to"], sc["identifier_clearance"]))
                      for span in sc["expected"]]
             plot(sc, d, stats, outdir / f"{sc['name']}.png")
-            results.append((sc, params, stats))
+            results.append((sc, params, stats, run_summary(sc["name"])))
             for span, st in stats:
                 print(f"{sc['name']:30s} {span['from']:.2f}-{span['to']:.2f} s "
                       f"expected {span['response']:9s} r/c {st['mean_r_over_c']:.3f} "

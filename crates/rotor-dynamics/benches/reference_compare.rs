@@ -15,6 +15,10 @@
 //!   the default) and stepping to every point (`dense_output = false`), the runs of the two
 //!   alternating: best wall time of each, real-time factor, integrator steps per simulated
 //!   second and the ratio (stepping wall / dense wall);
+//! * `implicit_slip`: every reference scenario over its stop time at 0.1 ms and 1 ms
+//!   communication steps, reading the outputs at each point, with the slip's implicit steps
+//!   (`implicit_slip = true`, the default) and every step explicit (`false`), alternating: best
+//!   wall time of each, integrator steps and the ratio (explicit wall / implicit wall);
 //! * `rtf`: the dense runs of `stepping` in the older layout (one row per scenario, both
 //!   steps): wall time, real-time factor, steps;
 //! * `outputs_cost`: the cost of one `outputs()` call at a fixed state (0.5 s into
@@ -85,11 +89,24 @@ fn timed_dense_and_stepping(
         dense_output: false,
         ..params.clone()
     };
+    timed_pair(&dense, &stepping, stop, dt, reps)
+}
+
+/// Best-of-`reps` wall times and steps of two settings of the same run, reading the outputs
+/// at every point; the runs of the two alternate, so that a change of the machine's load slows
+/// both alike.
+fn timed_pair(
+    a: &PlantParams,
+    b: &PlantParams,
+    stop: f64,
+    dt: f64,
+    reps: usize,
+) -> ((f64, u64), (f64, u64)) {
     let mut best = ((f64::INFINITY, 0), (f64::INFINITY, 0));
     for _ in 0..reps {
-        let d = run_once(&dense, stop, dt, true);
-        let s = run_once(&stepping, stop, dt, true);
-        best = ((best.0.0.min(d.0), d.1), (best.1.0.min(s.0), s.1));
+        let x = run_once(a, stop, dt, true);
+        let y = run_once(b, stop, dt, true);
+        best = ((best.0.0.min(x.0), x.1), (best.1.0.min(y.0), y.1));
     }
     best
 }
@@ -201,6 +218,24 @@ fn main() {
         }));
     }
 
+    // The slip's implicit steps (the default) against every step explicit, per scenario.
+    let mut implicit_slip = Vec::new();
+    for s in scenarios::all() {
+        let p: PlantParams = s.params();
+        let explicit = PlantParams {
+            implicit_slip: false,
+            ..p.clone()
+        };
+        for dt in [1e-4, 1e-3] {
+            let ((wi, ni), (we, ne)) = timed_pair(&p, &explicit, s.stop_time, dt, reps);
+            implicit_slip.push(json!({
+                "scenario": s.name, "stop_time": s.stop_time, "step_s": dt,
+                "wall_implicit_s": wi, "steps_implicit": ni,
+                "wall_explicit_s": we, "steps_explicit": ne, "ratio": we / wi,
+            }));
+        }
+    }
+
     // The cost of reading the outputs against the integration per communication step.
     let mut outputs_cost = Vec::new();
     for other in ["pendulum_reference", "bouncing_unbalanced"] {
@@ -242,7 +277,8 @@ fn main() {
     }
 
     let out = json!({
-        "compare": compare, "rtf": rtf, "stepping": stepping, "outputs_cost": outputs_cost,
+        "compare": compare, "rtf": rtf, "stepping": stepping, "implicit_slip": implicit_slip,
+        "outputs_cost": outputs_cost,
         "stiffness": stiff, "sim_time": sim,
     });
     std::fs::write(&args[0], serde_json::to_string(&out).unwrap())

@@ -22,7 +22,8 @@ from ..plots import bench as plots
 from ..scenarios import load_scenario
 
 TARGETS = {"id_vec": 10.0, "id_stream": 30.0, "plant_rk45": 100.0, "plant_best": 20.0, "cosim": 20.0,
-           "dense": 2.0, "dense_rub": 1.0, "outputs_pct": 20.0, "study_ratio": 6.0, "study_rate": 30.0}
+           "dense": 2.0, "dense_rub": 1.0, "outputs_pct": 20.0, "study_ratio": 6.0, "study_rate": 30.0,
+           "implicit": 1.0, "fullrub_cost": 3.0, "study_implicit": 2.0}
 # The communication step of the stepping targets [s].
 STEPPING_STEP = 1e-4
 
@@ -65,7 +66,8 @@ def fmt_ns(v: float) -> str:
 class Row(NamedTuple):
     """A comparison of the summary: its figures, the ratio and the target. `kind` says what the
     ratio is: "×" a speed-up (target a floor), "%" a share (target a ceiling), "/s" a rate of
-    points per second (target a floor); `label` names it in ratios.png (speed-ups only)."""
+    points per second (target a floor), "cost×" a cost relative to another (target a
+    ceiling); `label` names it in ratios.png (speed-ups only)."""
 
     name: str
     rust: str
@@ -77,7 +79,10 @@ class Row(NamedTuple):
 
     @property
     def met(self) -> bool:
-        return self.ratio <= self.target if self.kind == "%" else self.ratio >= self.target
+        return self.ratio <= self.target if self.kind in CEILINGS else self.ratio >= self.target
+
+
+CEILINGS = ("%", "cost×")
 
 
 def fmt_ratio(value: float, kind: str = "×") -> str:
@@ -91,8 +96,8 @@ def fmt_ratio(value: float, kind: str = "×") -> str:
 
 def fmt_bound(target: float, kind: str = "×") -> str:
     """A target as the page writes it: ≥ 2×, ≤ 20 %, ≥ 30 points/s."""
-    unit = {"×": "×", "%": " %", "/s": " points/s"}[kind]
-    return f"{'≤' if kind == '%' else '≥'} {target:g}{unit}"
+    unit = {"×": "×", "%": " %", "/s": " points/s", "cost×": "×"}[kind]
+    return f"{'≤' if kind in CEILINGS else '≥'} {target:g}{unit}"
 
 
 def met(row: Row) -> str:
@@ -116,7 +121,12 @@ def stepping_rows(plant: dict, step: float = STEPPING_STEP) -> list[dict]:
     return rows
 
 
-def summary_rows(ident: dict, plant: dict, co: dict, study: dict | None) -> list[Row]:
+def fullrub_rows(fullrub: dict) -> dict:
+    """The full-rub runs by case and setting: {(case, implicit_slip): row}."""
+    return {(r["case"], r["implicit_slip"]): r for r in fullrub["rows"]}
+
+
+def summary_rows(ident: dict, plant: dict, co: dict, study: dict | None, fullrub: dict | None = None) -> list[Row]:
     """The comparisons of the summary table. The plant's stepping rows and the study's need
     results that an older run's JSON may lack: without them those rows are left out."""
     r_ns = ident["rust"]["per_sample_ns"]
@@ -146,6 +156,24 @@ def summary_rows(ident: dict, plant: dict, co: dict, study: dict | None) -> list
                             f"{what} (the slowest)", f"{worst['scenario']}: {worst['wall_dense_s'] * 1e3:.2f} ms",
                             f"{worst['wall_stepping_s'] * 1e3:.2f} ms", worst["ratio"], worst["target"],
                             label=label))
+    imp = plant.get("implicit_slip")
+    if imp:
+        worst = min(imp, key=lambda q: q["ratio"])
+        rows.append(Row("Plant, the slip's implicit steps vs every step explicit, reference scenarios (the slowest)",
+                        f"{worst['scenario']} at {worst['step_s'] * 1e3:g} ms: {worst['wall_implicit_s'] * 1e3:.2f} ms",
+                        f"{worst['wall_explicit_s'] * 1e3:.2f} ms", worst["ratio"], TARGETS["implicit"],
+                        label="implicit vs\nexplicit\n(slowest)"))
+    if fullrub:
+        by = fullrub_rows(fullrub)
+        worst = max((r for r in fullrub["rows"] if r["implicit_slip"] and r["case"].startswith("full rub")),
+                    key=lambda r: r["cpu_s"])
+        cheap = [by[("pendulum", True)], by[("bouncing", True)]]
+        cost = worst["cpu_s"] / min(r["cpu_s"] for r in cheap)
+        rows.append(Row(f"RotorTdb under fmpy, {worst['case']} (the dearer full rub) against the pendulum and "
+                        "bouncing responses, CPU per simulated second (against the cheaper)",
+                        f"{worst['cpu_per_sim_s'] * 1e3:.1f} ms/s",
+                        " / ".join(f"{r['cpu_per_sim_s'] * 1e3:.1f}" for r in cheap) + " ms/s", cost,
+                        TARGETS["fullrub_cost"], "cost×"))
     oc = plant.get("outputs_cost")
     if oc:
         worst = max(oc, key=lambda o: o["percent"])
@@ -161,6 +189,12 @@ def summary_rows(ident: dict, plant: dict, co: dict, study: dict | None) -> list
         rows.append(Row("Study points per CPU second, Rust master vs fmpy (friction_unbalance)",
                         f"{n['points_per_cpu_s']:.1f} points/s", f"{f['points_per_cpu_s']:.1f} points/s",
                         study["ratio"]["per_cpu_s"], TARGETS["study_ratio"], label="study\nper core"))
+        if "explicit" in study:
+            e = study["explicit"]
+            rows.append(Row("Study points per CPU second with the Rust master, the slip's implicit steps vs every step "
+                            "explicit", f"{n['points_per_cpu_s']:.1f} points/s", f"{e['points_per_cpu_s']:.1f} points/s",
+                            study["ratio"]["native_over_explicit_per_cpu_s"], TARGETS["study_implicit"],
+                            label="study,\nimplicit vs\nexplicit"))
         rows.append(Row("Study points per CPU second with the Rust master (what a free core gives)",
                         f"{n['points_per_cpu_s']:.1f} points/s", "–", n["points_per_cpu_s"], TARGETS["study_rate"],
                         "/s"))
@@ -179,6 +213,7 @@ class Run:
     plant: dict
     co: dict
     study: dict | None
+    fullrub: dict | None
     machine: dict
     load0: list
     load1: list
@@ -192,7 +227,7 @@ class Run:
 
     @property
     def rows(self) -> list:
-        return summary_rows(self.ident, self.plant, self.co, self.study)
+        return summary_rows(self.ident, self.plant, self.co, self.study, self.fullrub)
 
     def plant_alone(self, rate: float) -> float | None:
         """µs of plant integration per communication step at `rate`, from the RTF table."""
@@ -222,6 +257,7 @@ def load(res: Path, docs: Path, quick: bool) -> Run:
     plant = json.loads((res / "plant.json").read_text())
     co = json.loads((res / "cosim.json").read_text())
     study = json.loads((res / "study.json").read_text()) if (res / "study.json").exists() else None
+    fullrub = json.loads((res / "fullrub.json").read_text()) if (res / "fullrub.json").exists() else None
     load0 = (res / "load_start.txt").read_text().split()[:3]
     load1 = (res / "load_end.txt").read_text().split()[:3]
     runtime = int((res / "runtime_s.txt").read_text())
@@ -236,11 +272,11 @@ def load(res: Path, docs: Path, quick: bool) -> Run:
             old = json.loads(prev_file.read_text())
             if old.get("date") == today:  # the same measurements, reported again
                 raise ValueError
-            rows = summary_rows(old["identifier"], old["plant"], old["cosim"], old.get("study"))
+            rows = summary_rows(old["identifier"], old["plant"], old["cosim"], old.get("study"), old.get("fullrub"))
             prev = {"date": old["date"], "quick": old.get("quick"), "ratios": {x.name: x.ratio for x in rows}}
         except (KeyError, ValueError, TypeError, StopIteration):
             prev = None
-    return Run(res, quick, ident, plant, co, study, machine(), load0, load1, runtime, today, prev)
+    return Run(res, quick, ident, plant, co, study, fullrub, machine(), load0, load1, runtime, today, prev)
 
 
 def header_and_summary(r: Run, w):
@@ -685,6 +721,59 @@ def study_section(r: Run, w):
     w("")
 
 
+def implicit_section(r: Run, w):
+    """The slip's implicit steps against every step explicit: the reference scenarios (Rust
+    plant alone) and the full-rub corner of the example study (RotorTdb under fmpy)."""
+    imp, fr = r.plant.get("implicit_slip"), r.fullrub
+    if not imp and not fr:
+        return
+    w("## Plant: the slip's implicit steps")
+    w("")
+    w("Steps that the friction's relaxation of the slip would hold at the explicit stability limit are additive "
+      "Runge–Kutta steps, implicit in the slip's linearisation (`implicit_slip`, default true; docs/model.md, "
+      "section \"Stiff slip\"). Both settings integrate the same equations to the same tolerances; `false` is the "
+      "all-explicit integration of earlier versions.")
+    w("")
+    if imp:
+        w("Every reference scenario over its stop time, reading the outputs at every point, the two settings "
+          "alternating (best wall time of each; the `implicit_slip` section of the `reference_compare` bench of "
+          f"`crates/rotor-dynamics`). Target: no scenario slower (ratio ≥ {TARGETS['implicit']:g}).")
+        w("")
+        w("| scenario | step | steps, implicit | steps, explicit | wall, implicit | wall, explicit | explicit / implicit |")
+        w("| --- | --- | --- | --- | --- | --- | --- |")
+        for q in imp:
+            w(f"| `{q['scenario']}` | {q['step_s'] * 1e3:g} ms | {q['steps_implicit']} | {q['steps_explicit']} | "
+              f"{q['wall_implicit_s'] * 1e3:.2f} ms | {q['wall_explicit_s'] * 1e3:.2f} ms | {fmt_ratio(q['ratio'])} |")
+        w("")
+    if fr:
+        by = fullrub_rows(fr)
+        w(f"RotorTdb alone under fmpy, as a user runs it: the reference machine (`pendulum_reference`) for "
+          f"{fr['stop_time']:g} s with a communication point every {fr['step'] * 1e3:g} ms, the outputs read at each, at "
+          "four points of the example study; CPU time of this process (the FMU runs in it), best of "
+          f"{fr['repeats']} (`touchdown-bench fullrub`, `python/src/touchdown/bench/fullrub.py`). Target: the dearer "
+          f"full-rub case at most {TARGETS['fullrub_cost']:g}× the CPU per simulated second of the pendulum and "
+          "bouncing responses.")
+        w("")
+        w("| response | friction | unbalance | CPU, implicit | CPU, explicit | explicit / implicit | implicit / pendulum | "
+          "final truth |")
+        w("| --- | --- | --- | --- | --- | --- | --- | --- |")
+        pend = by[("pendulum", True)]["cpu_s"]
+        for name, _, _ in [(r["case"], 0, 0) for r in fr["rows"] if r["implicit_slip"]]:
+            a, b = by[(name, True)], by[(name, False)]
+            w(f"| {name} | {a['friction_coefficient']:g} | {a['unbalance'] * 1e6:g} µm | {a['cpu_s'] * 1e3:.1f} ms | "
+              f"{b['cpu_s'] * 1e3:.1f} ms | {fmt_ratio(b['cpu_s'] / a['cpu_s'])} | {fmt_ratio(a['cpu_s'] / pend)} | "
+              f"{a['final_truth']} |")
+        w("")
+    st = r.study
+    if st and "explicit" in st:
+        n, e, ag = st["native"], st["explicit"], st["explicit_agreement"]
+        w(f"The example study through the Rust master with every plant step explicit: {e['points_per_cpu_s']:.1f} "
+          f"points per CPU second against {n['points_per_cpu_s']:.1f} with the implicit steps "
+          f"({fmt_ratio(st['ratio']['native_over_explicit_per_cpu_s'])}; target ≥ {TARGETS['study_implicit']:g}×). "
+          f"The two settings' rows agree on {ag['same_classes']} of {ag['points']} points in every class column.")
+        w("")
+
+
 def memory_section(r: Run, w):
     """The memory of a long co-simulation."""
     mem = r.co["memory"]
@@ -740,6 +829,27 @@ def misses_section(r: Run, w):
               f"loop's {rr['fmpy_lean_us_per_step']:.1f} µs is the floor of any fmpy master"
               + (f"; the Rust master's own loop written with fmpy {rr['fmpy_mirror_us_per_step']:.1f} µs "
                  f"({rr['ratio_mirror_over_rust']:.0f}×)" if "fmpy_mirror_us_per_step" in rr else "") + ".")
+        elif x.name.startswith("Plant, the slip's implicit steps"):
+            for q in r.plant["implicit_slip"]:
+                if q["ratio"] < TARGETS["implicit"]:
+                    w(f"  - `{q['scenario']}` at {q['step_s'] * 1e3:g} ms: {fmt_ratio(q['ratio'])}, "
+                      f"{q['steps_implicit']} steps implicit against {q['steps_explicit']} explicit.")
+            w("  Profile: where the implicit steps take about the explicit steps' number, what is left is the test "
+              "of every step in contact (the slip's linearisation, one 3×3 solve) and the run's noise; where they "
+              "take more, the additive pair (order 4) takes steps that the explicit pair (order 5) would take "
+              "beyond its stability limit with a slip mode that happens to be quiet.")
+        elif x.name.startswith("RotorTdb under fmpy"):
+            by = fullrub_rows(r.fullrub)
+            w("  Profile: CPU per run " + ", ".join(
+                f"{k[0]} {v['cpu_s'] * 1e3:.1f} ms" for k, v in by.items() if k[1])
+              + "; the full-rub runs are held by the error control of the whirl at the wall (kilonewton contact "
+              "forces, the housing ringing on its support), not by the slip.")
+        elif x.name.startswith("Study points per CPU second with the Rust master, the slip"):
+            st = r.study
+            w(f"  Profile: by truth class, implicit against explicit: " + ", ".join(
+                f"{k} {q['points_per_cpu_s']:.1f} against {st['explicit']['by_truth_class'][k]['points_per_cpu_s']:.1f}"
+                for k, q in st["native"]["by_truth_class"].items() if k in st["explicit"]["by_truth_class"])
+              + " points per CPU second.")
         elif x.name.startswith("Plant, dense output"):
             rub = "full rub" in x.name
             for q in stepping_rows(plant):
@@ -846,12 +956,12 @@ def write(r: Run, docs: Path):
     plots.draw(r.ident, r.plant, r.co, r.rows, figs, stepping_rows(r.plant))
     lines: list[str] = []
     for section in (header_and_summary, identifier_section, plant_section, plant_stepping_section, cosim_section,
-                    study_section, memory_section, misses_section, closing_section):
+                    implicit_section, study_section, memory_section, misses_section, closing_section):
         section(r, lines.append)
     (docs / "benchmarks.md").write_text("\n".join(lines) + "\n")
     # Raw figures (without the bulky series).
     raw = {"machine": r.machine, "date": r.today, "quick": r.quick, "load_start": r.load0, "load_end": r.load1,
            "identifier": r.ident, "plant": r.plant, "cosim": {k: v for k, v in r.co.items() if k != "memory"},
-           "study": r.study,
+           "study": r.study, "fullrub": r.fullrub,
            "memory": {k: v for k, v in r.co["memory"].items() if not k.endswith("samples")}}
     (figs / "results.json").write_text(json.dumps(raw, indent=1))

@@ -131,6 +131,17 @@ def run(out_path: Path, quick: bool) -> int:
     finally:
         native.free()
     ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    # The same points with every plant step explicit (implicit_slip false): the integration
+    # before the slip's implicit steps, as the baseline of the native rate (its own process).
+    explicit = [{**t, "inputs": {**t["inputs"], "plant": {**t["inputs"]["plant"], "implicit_slip": False}}}
+                for t in todo]
+    baseline = NativeRunner(files, "bench")
+    try:
+        pid = baseline.proc.pid
+        run_points(baseline, explicit[:1], pid)
+        rows["explicit"], times["explicit"] = run_points(baseline, explicit, pid)
+    finally:
+        baseline.free()
     fm = FmpyRunner(files, "bench")
     try:
         run_points(fm, todo[:1], None)
@@ -138,7 +149,7 @@ def run(out_path: Path, quick: bool) -> int:
     finally:
         fm.free()
     classes = [r.get("truth_class") for r in rows["native"]]
-    for master in ("native", "fmpy"):
+    for master in ("native", "fmpy", "explicit"):
         results[master] = totals(rows[master], times[master], classes)
         print(f"study: {master} master, {len(todo)} points in {results[master]['wall_s']:.1f} s wall, "
               f"{results[master]['cpu_s']:.1f} s CPU ({results[master]['failed']} failed)", flush=True)
@@ -149,8 +160,11 @@ def run(out_path: Path, quick: bool) -> int:
               "per_wall_s": n["points_per_wall_s"] / f["points_per_wall_s"],
               "by_truth_class": {k: n["by_truth_class"][k]["points_per_cpu_s"] / v["points_per_cpu_s"]
                                  for k, v in f["by_truth_class"].items() if k in n["by_truth_class"]}}
+    e = results["explicit"]
+    ratios["native_over_explicit_per_cpu_s"] = n["points_per_cpu_s"] / e["points_per_cpu_s"]
     out = {"study": STUDY, "points_in_study": len(all_tasks), "every": every, "points": len(todo),
-           "stop_time": study.stop_time, "step": study.step, "native": n, "fmpy": f, "ratio": ratios,
+           "stop_time": study.stop_time, "step": study.step, "native": n, "fmpy": f, "explicit": e,
+           "ratio": ratios, "explicit_agreement": agreement(rows["native"], rows["explicit"]),
            "agreement": agreement(rows["native"], rows["fmpy"]),
            "fmpy_version": __import__("fmpy").__version__}
     out_path.write_text(json.dumps(out, indent=1))

@@ -200,7 +200,7 @@
       <Real start="1.2e-05" min="0" max="1e-4" unit="1/K"/></ScalarVariable>
     <!-- 74 --><ScalarVariable name="race_wall_thickness" valueReference="1046" causality="parameter" variability="fixed" description="Radial wall thickness of the inner race: a constrained hot race grows inward by α_i w_i ΔT_i.">
       <Real start="0.005" min="0" max="0.5" unit="m"/></ScalarVariable>
-    <!-- 75 --><ScalarVariable name="rel_tol" valueReference="1047" causality="parameter" variability="fixed" description="Relative tolerance of the Dormand–Prince 5(4) error control.">
+    <!-- 75 --><ScalarVariable name="rel_tol" valueReference="1047" causality="parameter" variability="fixed" description="Relative tolerance of the integrator's error control (the Dormand–Prince 5(4) pair, and where the slip is stiff the additive 4(3) pair).">
       <Real start="1e-05" min="1e-12" max="1e-2" unit="1"/></ScalarVariable>
     <!-- 76 --><ScalarVariable name="abs_tol" valueReference="1048" causality="parameter" variability="fixed" description="Absolute tolerance on displacements; velocities, angles and temperatures get tolerances scaled from it .">
       <Real start="1e-08" min="1e-15" max="1e-5" unit="m"/></ScalarVariable>

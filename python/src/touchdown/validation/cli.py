@@ -89,6 +89,7 @@ def main(argv: list[str] | None = None) -> int:
     if legacy:
         keys += [(n, "ideal", None, 1) for n in names]
         keys += [(n, "ideal", s, k) for n in names for s in snrs for k in seeds]
+        keys += [(n, "explicit", None, 1) for n in names]
     if robust:
         keys += [(n, c.key, s, ROBUST_SEED) for s in rsnrs for c in conds for n in names]
     keys = list(dict.fromkeys(keys))
@@ -139,6 +140,7 @@ def main(argv: list[str] | None = None) -> int:
         if robust:
             md += rob_md
         md += report.latency_section(results, names, snrs, seeds, figs, summary)
+        md += report.integration_section(results, names, summary)
         md += report.corpus_section()
         md += report.compute_cost()
     doc = a.out / "validation.md"

@@ -63,9 +63,10 @@ class Condition:
     direction: float | None = None  # sensor zero offset direction [deg], magnitude OFFSET
     gains: tuple = (1.0, 1.0)
     runout: float = 0.0  # plant sensor_runout / c (phase 0)
+    explicit: bool = False  # the plant with every integrator step explicit (implicit_slip false)
 
     def plant_values(self, c: float) -> dict:
-        v = {}
+        v = {"implicit_slip": False} if self.explicit else {}
         if self.wear:
             v["clearance_wear"] = self.wear * c
         if self.direction is not None:
@@ -106,7 +107,10 @@ def all_conditions() -> list[Condition]:
     return out
 
 
-CONDITIONS = {c.key: c for c in all_conditions()}
+# The ideal installation on a plant with every integrator step explicit: the identifier's
+# classes on the two integrations of the same equations.
+EXPLICIT = Condition("explicit", "integration", "ideal, every plant step explicit", explicit=True)
+CONDITIONS = {c.key: c for c in all_conditions() + [EXPLICIT]}
 QUICK_CONDITIONS = ["ideal", "eps-20", "eps+20", "offset045", "offset225", "gains0.9x1.1",
                     f"runout{RUNOUT:g}", "combined-20@045"]
 

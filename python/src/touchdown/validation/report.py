@@ -289,6 +289,35 @@ def compute_cost():
     return md
 
 
+def integration_section(results, names, summary):
+    """The 'Plant integration' section: the identifier on the plant as shipped (the slip's
+    implicit steps) and on the plant with every integrator step explicit, noise-free, ideal."""
+    md = ["## Plant integration", "",
+          "The identifier as shipped, noise-free on the ideal installation, on the plant as shipped "
+          "(`implicit_slip` true: the slip's implicit steps where the slip is stiff) and on the plant with every "
+          "integrator step explicit (`implicit_slip` false), the same equations to the same tolerances "
+          "(docs/model.md, section \"Stiff slip\"): accuracy against each run's own truth, and the share of "
+          "communication points where the two runs' `orbit_class` and `orbit_truth` are equal.", "",
+          "| scenario | accuracy, implicit | accuracy, explicit | `orbit_class` equal | `orbit_truth` equal |",
+          "| --- | --- | --- | --- | --- |"]
+    rows = {}
+    for n in names:
+        a, b = results.get((n, "ideal", None, 1)), results.get((n, "explicit", None, 1))
+        if not a or not b or "series" not in a or "series" not in b:
+            continue
+        sa, sb = a["series"], b["series"]
+        m = min(len(sa["time"]), len(sb["time"]))
+        same_class = float(np.mean(np.asarray(sa["orbit_class"][:m]) == np.asarray(sb["orbit_class"][:m])))
+        same_truth = float(np.mean(np.asarray(sa["orbit_truth"][:m]) == np.asarray(sb["orbit_truth"][:m])))
+        rows[n] = {"accuracy_implicit": a["score"]["on"], "accuracy_explicit": b["score"]["on"],
+                   "class_equal": same_class, "truth_equal": same_truth}
+        md.append(f"| `{n}` | {pct(a['score']['on'])} % | {pct(b['score']['on'])} % | {pct(same_class)} % | "
+                  f"{pct(same_truth)} % |")
+    md.append("")
+    summary["integration"] = rows
+    return md
+
+
 def corpus_section():
     """The 'Orbit corpus' section: docs/validation/corpus.md, which `corpus-eval` writes from
     orbits that no single model produced (crates/orbit-corpus), included as it stands."""

@@ -110,7 +110,7 @@ def one_run(job):
            "window": window, "truth_window": tw, "end": end,
            "scored": int(mask.sum()),
            "max_gap": float(max(0.0, -cols["penetration"][after].min()) / c) if after.any() else 0.0}
-    if ckey == "ideal" and snr is None:
+    if ckey in ("ideal", "explicit") and snr is None:
         out["series"] = {k: cols[k] for k in ("time", "x", "y", "orbit_truth", "orbit_class", "paper_class", "off_class")}
     return job[:4], out, wall
 

@@ -149,18 +149,19 @@ impl Tolerances {
     }
 
     /// Scaled maximum error norm of a step from `y0` to `y1` with error estimate `err`
-    /// (≤ 1 accepts; NaN when the estimate is NaN).
+    /// (≤ 1 accepts; NaN when the estimate is NaN), and the component it is taken from (the
+    /// first NaN one, or 0 when every component is exact).
     #[inline]
-    fn error_norm(&self, y0: &State, y1: &State, err: &State) -> f64 {
-        let mut e = 0.0f64;
+    fn error_norm(&self, y0: &State, y1: &State, err: &State) -> (f64, usize) {
+        let (mut e, mut at) = (0.0f64, 0);
         for i in 0..N {
             let sc = self.atol[i] + self.rtol * y0[i].abs().max(y1[i].abs());
             let q = err[i].abs() / sc;
-            if q > e || q.is_nan() {
-                e = q;
+            if (q > e || q.is_nan()) && !e.is_nan() {
+                (e, at) = (q, i);
             }
         }
-        e
+        (e, at)
     }
 }
 
@@ -329,6 +330,10 @@ pub(crate) struct Stepper {
     /// The last try was rejected: the next accepted step may not grow.
     #[serde(skip)]
     rejected_last: bool,
+    /// The component with the largest scaled error in the last step tried (a diagnostic of
+    /// what limits the step; not saved, 0 after a restore).
+    #[serde(skip)]
+    limiting: usize,
 }
 
 fn no_stages() -> [State; STAGES] {
@@ -349,6 +354,7 @@ impl Stepper {
             y_start: State::zeros(),
             fsal: Fsal::Stale,
             rejected_last: false,
+            limiting: 0,
         }
     }
 
@@ -363,9 +369,13 @@ impl Stepper {
     }
 
     /// Proposed next step \[s\].
-    #[cfg(test)]
     pub fn proposed_step(&self) -> f64 {
         self.h
+    }
+
+    /// The state component whose scaled error was the largest in the last step tried.
+    pub fn limiting_component(&self) -> usize {
+        self.limiting
     }
 
     /// Checks the step control of a decoded stepper: the name, value and expectation of the
@@ -458,7 +468,8 @@ impl Stepper {
             h = remaining;
         }
         let end = self.stages(model, d, h)?;
-        let mut err = tol.error_norm(&self.y, &self.y_trial, &self.error_estimate(h));
+        let (mut err, limiting) = tol.error_norm(&self.y, &self.y_trial, &self.error_estimate(h));
+        self.limiting = limiting;
         if !err.is_finite() {
             err = f64::INFINITY;
         }
@@ -711,6 +722,20 @@ mod tests {
         };
         assert_eq!(b.h, retry);
         assert!(s.proposed_step() <= retry);
+    }
+
+    #[test]
+    fn the_error_norm_says_which_component_it_comes_from() {
+        let (_, _, tol, y0) = drop();
+        let mut err = State::zeros();
+        assert_eq!(tol.error_norm(&y0, &y0, &err), (0.0, 0));
+        err[IWI] = 10.0 * tol.atol[IWI];
+        err[IX] = 2.0 * tol.atol[IX];
+        assert_eq!(tol.error_norm(&y0, &y0, &err), (10.0, IWI));
+        err[IVYH] = f64::NAN;
+        let (e, at) = tol.error_norm(&y0, &y0, &err);
+        assert!(e.is_nan());
+        assert_eq!(at, IVYH);
     }
 
     #[test]

@@ -208,8 +208,8 @@
       <Real start="0.001" min="1e-7" max="0.1" unit="s"/></ScalarVariable>
     <!-- 78 --><ScalarVariable name="min_step" valueReference="1050" causality="parameter" variability="fixed" description="Smallest integrator step before a communication step fails.">
       <Real start="1e-12" min="1e-16" max="1e-6" unit="s"/></ScalarVariable>
-    <!-- 79 --><ScalarVariable name="max_steps" valueReference="1051" causality="parameter" variability="fixed" description="Most integrator steps (accepted plus rejected) in one communication step.">
-      <Integer start="50000000" min="1" max="2147483647"/></ScalarVariable>
+    <!-- 79 --><ScalarVariable name="max_steps_per_communication_step" valueReference="1051" causality="parameter" variability="fixed" description="Most integrator steps (accepted plus rejected) in one communication step; a step that needs more stops with fmi2Error, saying where, at which step size and which part of the state limits the step.">
+      <Integer start="200000" min="1" max="2147483647"/></ScalarVariable>
     <!-- 80 --><ScalarVariable name="truth_window" valueReference="1052" causality="parameter" variability="fixed" description="Length of the trailing window over which orbit_truth is decided.">
       <Real start="0.1" min="1e-3" max="10" unit="s"/></ScalarVariable>
     <!-- 81 --><ScalarVariable name="truth_duty_threshold" valueReference="1053" causality="parameter" variability="fixed" description="Contact duty (fraction of the window in contact) at and above which the contact counts as permanent (pendulum or full rub); below it, with some contact, the response is rub and bouncing.">
@@ -236,6 +236,8 @@
       <Real start="0.0" min="-1e3" max="1e3" unit="rad"/></ScalarVariable>
     <!-- 92 --><ScalarVariable name="dense_output" valueReference="1064" causality="parameter" variability="fixed" description="true: the integrator keeps its own step across communication points while amb_force_x and amb_force_y stay the same, and a point inside a step is read from the step's Dormand–Prince continuous extension (within the integrator tolerance of stepping to it); false: every communication point ends an integrator step.">
       <Boolean start="true"/></ScalarVariable>
+    <!-- 93 --><ScalarVariable name="steps_in_communication_step" valueReference="130" causality="output" variability="discrete" description="Integrator steps (accepted plus rejected) the last communication step took: the work max_steps_per_communication_step bounds">
+      <Integer/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -264,6 +266,7 @@
       <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
+      <Unknown index="93"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -291,6 +294,7 @@
       <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
+      <Unknown index="93"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -77,8 +77,9 @@ pub fn plant_params(p: &Parameters) -> PlantParams {
         abs_tol: p.abs_tol,
         max_step: p.max_step,
         min_step: p.min_step,
-        // The XML keeps max_steps ≥ 1; a negative count would be no steps at all.
-        max_steps: u32::try_from(p.max_steps).unwrap_or(0),
+        // The XML keeps the bound ≥ 1; a negative count would be no steps at all.
+        max_steps_per_communication_step: u32::try_from(p.max_steps_per_communication_step)
+            .unwrap_or(0),
         dense_output: p.dense_output,
         truth_window: p.truth_window,
         truth_duty_threshold: p.truth_duty_threshold,
@@ -93,6 +94,12 @@ pub fn plant_params(p: &Parameters) -> PlantParams {
         sensor_runout: p.sensor_runout,
         sensor_runout_phase: p.sensor_runout_phase,
     }
+}
+
+/// Integrator steps (accepted plus rejected) the plant has tried since its start.
+fn total_steps(plant: &Plant) -> u64 {
+    let s = plant.step_stats();
+    s.accepted + s.rejected
 }
 
 fn write_outputs(vars: &mut Variables, o: &Outputs) {
@@ -168,29 +175,40 @@ impl FmuModel for RotorTdb {
         log: &mut dyn EventLog,
     ) -> Result<StepOutcome, String> {
         // Each integrator step is at most max_step long: a communication step needing more
-        // than max_steps of them would fail anyway, after minutes of work. Say so at once.
+        // than max_steps_per_communication_step of them would stop at that bound anyway, after
+        // all that work. It is the same bound, refused the same way (fmi2Error), at once.
         // (The span is measured from the plant's own clock, which a restored state sets.)
         let span = time + step - self.start_time - self.plant.time();
         let needed = span / vars.max_step;
-        if needed.is_nan() || needed > f64::from(vars.max_steps) {
-            return Ok(StepOutcome::Terminate(format!(
+        let bound = vars.max_steps_per_communication_step;
+        if needed.is_nan() || needed > f64::from(bound) {
+            return Err(format!(
                 "communicationStepSize = {step:e} s needs at least {needed:e} integrator steps of \
-                 max_step = {:e} s, more than max_steps = {}",
-                vars.max_step, vars.max_steps
-            )));
+                 max_step = {:e} s, more than max_steps_per_communication_step = {bound}: \
+                 expected a communication step of at most {:e} s, or a larger max_step or bound",
+                vars.max_step,
+                f64::from(bound) * vars.max_step
+            ));
         }
         // The outputs before the step are only needed to log what changed.
         let before = log.enabled().then(|| self.plant.outputs());
         self.plant.set_amb_force(vars.amb_force_x, vars.amb_force_y);
+        let steps_before = total_steps(&self.plant);
         match self.plant.advance_to(time + step - self.start_time) {
             Ok(()) => {}
-            Err(e @ (PlantError::StepSizeUnderflow { .. } | PlantError::TooManySteps { .. })) => {
+            // The integration cannot go on at these tolerances: the run ends here
+            // (fmi2Discard, fmi2Terminated).
+            Err(e @ PlantError::StepSizeUnderflow { .. }) => {
                 return Ok(StepOutcome::Terminate(e.to_string()));
             }
+            // The work bound and everything else: fmi2Error with the plant's message.
             Err(e) => return Err(e.to_string()),
         }
         let after = self.plant.outputs();
         write_outputs(vars, &after);
+        // At most the bound, which the XML keeps below 2^31.
+        vars.steps_in_communication_step =
+            i32::try_from(total_steps(&self.plant) - steps_before).unwrap_or(i32::MAX);
         if let Some(before) = before {
             let t = time + step;
             if after.in_contact != before.in_contact {

@@ -2,8 +2,9 @@
 //! steps, steps past the stop time and integrations that cannot proceed, through the exported
 //! C API. Each is refused at the right moment — at fmi2Set* when it is outside the XML's range
 //! (or not finite), with fmi2Error and the one message of the export layer; at
-//! fmi2ExitInitializationMode when only a relation between parameters rules it out — and a
-//! plant that cannot integrate returns fmi2Discard with fmi2Terminated true, quickly, never
+//! fmi2ExitInitializationMode when only a relation between parameters rules it out — a plant
+//! whose error control cannot go on returns fmi2Discard with fmi2Terminated true, and one that
+//! reaches max_steps_per_communication_step returns fmi2Error with a message, quickly, never
 //! hanging.
 
 use std::time::{Duration, Instant};
@@ -58,16 +59,35 @@ fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
     let got: Vec<(&str, f64, &str)> = refused
         .iter()
         .map(|(name, x, m)| {
-            let parameter = m.split('`').nth(1).unwrap_or_default();
+            // A step stopped at the work bound names the bound; a refusal, its parameter.
+            let parameter = if m.starts_with("fmi2DoStep: stopped") {
+                m.contains("max_steps_per_communication_step = ")
+                    .then_some("max_steps_per_communication_step")
+                    .unwrap_or_default()
+            } else {
+                m.split('`').nth(1).unwrap_or_default()
+            };
             (*name, *x, parameter)
         })
         .collect();
-    // The initial position inside the bore, here of the default clearance.
     let expected: &[(&str, f64, &str)] = &[
+        // A 100 t rotor on the default 2 kg housing: the housing cannot carry it.
+        ("rotor_mass", 1e5, "tdb_mass"),
+        // A 1 m journal in the default 2e-5 kg·m² race: a race of 20 g at 1 m.
+        ("journal_radius", 1.0, "race_inertia"),
+        // The initial position inside the bore, here of the default clearance.
         ("initial_x", -5e-3, "initial_x"),
         ("initial_x", 5e-3, "initial_x"),
         ("initial_y", -5e-3, "initial_x"),
         ("initial_y", 5e-3, "initial_x"),
+        // 1e7 N·s/m on the default housing: 354 times critical damping.
+        ("support_damping", 1e7, "support_damping"),
+        // One integrator step per communication step cannot reach 1 ms from the first step.
+        (
+            "max_steps_per_communication_step",
+            1.0,
+            "max_steps_per_communication_step",
+        ),
     ];
     assert_eq!(got, expected, "{refused:#?}");
 }
@@ -200,19 +220,76 @@ fn an_integration_that_cannot_proceed_is_discard_and_terminated() {
     assert_eq!(f.last_successful_time(), Ok(t));
     assert_eq!(f.do_step(t, 1e-3), ERROR, "no step after the plant stopped");
     assert_eq!(f.terminate(), OK);
+}
 
-    // Too many integrator steps in one communication step.
-    let f = plant(None, &[], &[(vr::MAX_STEPS, 3)]);
-    assert_eq!(f.do_step(0.0, 0.1), DISCARD);
-    assert_eq!(f.terminated(), Ok(true));
-    assert!(message(&f).is_empty() || message(&f).contains("step"));
+/// A communication step that needs more integrator steps than
+/// max_steps_per_communication_step stops at the bound with fmi2Error and one message saying
+/// where, at which step size, which part of the state limits the step and what to look at;
+/// the instance then takes fmi2SetFMUstate and fmi2Reset, and steps again.
+#[test]
+fn the_work_bound_stops_a_step_with_fmi2error_and_says_what_limits_it() {
+    // The full-rub corner of the light race (friction 0.8, 100 µm unbalance) needs about
+    // 2500 steps in its costliest 1 ms communication step; 400 stops it once the rub is on.
+    let bound = 400;
+    let reals = [(vr::FRICTION_COEFFICIENT, 0.8), (vr::UNBALANCE, 1e-4)];
+    let f = plant(
+        None,
+        &reals,
+        &[(vr::MAX_STEPS_PER_COMMUNICATION_STEP, bound)],
+    );
+    f.take_log();
+    let mut t = 0.0;
+    let mut saved = None;
+    let mut most = 0;
+    let status = loop {
+        let s = f.do_step(t, 1e-3);
+        if s != OK {
+            break s;
+        }
+        t += 1e-3;
+        let steps = f.get_integer(&[vr::STEPS_IN_COMMUNICATION_STEP]).unwrap()[0];
+        assert!((1..=bound).contains(&steps), "{steps} steps at t = {t}");
+        most = most.max(steps);
+        saved = Some(f.get_fmu_state(saved).unwrap());
+        assert!(t < 0.3, "the bound must stop the full rub");
+    };
+    assert_eq!(status, ERROR);
+    assert!(
+        most > bound / 4,
+        "the steps before grew towards the bound: {most}"
+    );
+    let log = f.take_log();
+    assert_eq!(log.len(), 1, "one message: {log:?}");
+    let m = &log[0].message;
+    for part in [
+        "stopped at t = ",
+        &format!("before the communication point {} s", t + 1e-3),
+        &format!("max_steps_per_communication_step = {bound}"),
+        "the step size is down to",
+        // The light race's friction relaxation sets the step in full rub.
+        "race speed",
+        "`inner_race_speed`",
+        "race_inertia",
+    ] {
+        assert!(m.contains(part), "`{part}` in: {m}");
+    }
+    assert_eq!(f.do_step(t, 1e-3), ERROR, "no step in the error state");
+    // The state saved before the failing step restores, and the instance reads again.
+    assert_eq!(f.set_fmu_state(saved.unwrap()), OK, "{}", message(&f));
+    assert_eq!(f.last_successful_time(), Ok(t));
+    assert_eq!(f.reset(), OK, "{}", message(&f));
+    assert_eq!(f.initialize(0.0, None, &[]), OK, "{}", message(&f));
+    for k in 0..20 {
+        assert_eq!(f.do_step(k as f64 * 1e-3, 1e-3), OK, "{}", message(&f));
+    }
+    assert_eq!(f.terminate(), OK);
 }
 
 /// Without a stop time, an enormous step cannot take fewer than step / max_step integrator
-/// steps: when that is more than max_steps, the plant says so at once instead of integrating
-/// for minutes before giving up.
+/// steps: when that is more than max_steps_per_communication_step, the plant says so at once
+/// (fmi2Error, as the bound met while stepping) instead of integrating up to the bound.
 #[test]
-fn an_enormous_step_is_discarded_at_once() {
+fn an_enormous_step_is_refused_at_once() {
     for h in [1e300, f64::MAX, 1e6] {
         let mut args = fmu_export::harness::InstantiateArgs::new("huge", GUID);
         args.logging_on = true;
@@ -225,12 +302,22 @@ fn an_enormous_step_is_discarded_at_once() {
             "h = {h}: {:?}",
             start.elapsed()
         );
-        assert_eq!(s, DISCARD, "h = {h}");
-        assert_eq!(f.terminated(), Ok(true));
+        assert_eq!(s, ERROR, "h = {h}");
         let m = message(&f);
-        assert!(m.contains("max_steps") && m.contains(&shown(h)), "{m}");
-        assert_eq!(f.last_successful_time(), Ok(0.0));
+        assert!(
+            m.contains("max_steps_per_communication_step = 200000") && m.contains(&shown(h)),
+            "{m}"
+        );
+        assert_eq!(f.reset(), OK);
     }
+    // Past the bound in steps of max_step (1 ms): refused at once, naming the longest step
+    // that fits; within it: stepped (free fall, the step growing from 10 µs to 1 ms).
+    let bound = [(vr::MAX_STEPS_PER_COMMUNICATION_STEP, 20)];
+    let f = plant(None, &[(vr::MAX_STEP, 1e-3)], &bound);
+    assert_eq!(f.do_step(0.0, 2.1e-2), ERROR);
+    assert!(message(&f).contains("at most 2e-2 s"), "{}", message(&f));
+    let f = plant(None, &[], &bound);
+    assert_eq!(f.do_step(0.0, 5e-3), OK, "{}", message(&f));
 }
 
 /// Regression (found by fuzzing DeSerializeFMUstate): a well-sealed state whose plant

@@ -5,7 +5,6 @@ use rotor_tdb::fmi2::API;
 use rotor_tdb::model_description::{GUID, vr};
 
 const OK: i32 = 0;
-const DISCARD: i32 = 2;
 const ERROR: i32 = 3;
 const H: f64 = 1e-4;
 
@@ -179,24 +178,33 @@ fn invalid_parameters_name_the_variable() {
 }
 
 #[test]
-fn an_integration_that_cannot_proceed_terminates() {
+fn an_integration_over_its_step_bound_stops_with_an_error() {
     let f = instance();
     // A step budget far too small for a contact: the plant must stop, not hang.
     assert_eq!(f.initialize(0.0, None, &[]), OK);
     assert_eq!(f.reset(), OK);
     assert_eq!(f.setup_experiment(None, 0.0, None), OK);
     assert_eq!(f.enter_initialization_mode(), OK);
-    assert_eq!(f.set_integer(&[vr::MAX_STEPS], &[3]), OK);
+    assert_eq!(
+        f.set_integer(&[vr::MAX_STEPS_PER_COMMUNICATION_STEP], &[3]),
+        OK
+    );
     assert_eq!(f.exit_initialization_mode(), OK);
     let mut status = OK;
     let mut k = 0;
     while status == OK && k < 100_000 {
-        status = f.do_step(k as f64 * 1e-2, 1e-2);
+        status = f.do_step(k as f64 * 1e-3, 1e-3);
         k += 1;
     }
-    assert_eq!(status, DISCARD, "{:?}", f.last_message());
-    assert_eq!(f.terminated(), Ok(true));
-    assert_eq!(f.terminate(), OK);
+    assert_eq!(status, ERROR, "{:?}", f.last_message());
+    assert!(
+        f.last_message()
+            .unwrap()
+            .contains("max_steps_per_communication_step = 3"),
+        "{:?}",
+        f.last_message()
+    );
+    assert_eq!(f.reset(), OK);
 }
 
 #[test]

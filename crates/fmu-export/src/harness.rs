@@ -835,9 +835,11 @@ pub mod checks {
     /// Each parameter alone at each limit of its range, the others at their start values:
     /// `fmi2ExitInitializationMode` either accepts it, and then `steps` communication steps
     /// of `step` seconds end within 20 s (each fmi2OK, or fmi2Discard with fmi2Terminated,
-    /// after which the plant has stopped), or refuses it with fmi2Error. Returns the refused
-    /// ones as (name, value, message), for the caller to compare with the relations between
-    /// parameters its model checks: nothing else may refuse a value inside the ranges.
+    /// after which the plant has stopped, or fmi2Error, after which it has too), or refuses it
+    /// with fmi2Error. Returns the refused ones and those a step refused as (name, value,
+    /// message), for the caller to compare with the relations between parameters its model
+    /// checks and the bounds it sets on a step: nothing else may refuse a value inside the
+    /// ranges.
     pub fn parameter_limits_initialise(
         api: Api,
         guid: &str,
@@ -863,6 +865,11 @@ pub mod checks {
                                 OK => {}
                                 DISCARD => {
                                     assert_eq!(f.terminated(), Ok(true), "{} = {x}", v.name);
+                                    break;
+                                }
+                                ERROR => {
+                                    let m = f.last_message().unwrap_or_default();
+                                    refused.push((v.name, x, m));
                                     break;
                                 }
                                 s => panic!(

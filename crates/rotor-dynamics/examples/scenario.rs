@@ -4,6 +4,7 @@
 //! cargo run --release -p rotor-dynamics --example scenario -- <name> <out.csv> [sample_dt_s]
 //! cargo run --release -p rotor-dynamics --example scenario -- --list
 //! cargo run --release -p rotor-dynamics --example scenario -- --rtf [communication_step_s]
+//! cargo run --release -p rotor-dynamics --example scenario -- --work [communication_step_s ...]
 //! ```
 
 use std::io::Write;
@@ -125,6 +126,61 @@ fn rtf(step: f64) -> Result<(), String> {
     Ok(())
 }
 
+/// The full-rub corner of the example study that costs the most steps today: the reference
+/// machine on its free light race at friction 0.8 with 100 µm unbalance, 0.6 s.
+const FULL_RUB_CORNER: (&str, &str, f64) = (
+    "full_rub_light_race_mu0.8_e100um",
+    r#"{"friction_coefficient": 0.8, "unbalance": 1e-4}"#,
+    0.6,
+);
+
+/// The most integrator steps (accepted plus rejected) one communication step of `step` needs,
+/// the time it ends at, and the steps per simulated second over the whole run.
+fn work(params: PlantParams, stop_time: f64, step: f64) -> Result<(u64, f64, f64), String> {
+    let mut plant = Plant::new(params).map_err(|e| e.to_string())?;
+    let n = (stop_time / step).round() as usize;
+    let (mut most, mut at) = (0, 0.0);
+    let mut before = 0;
+    for i in 1..=n {
+        let t = i as f64 * step;
+        plant.advance_to(t).map_err(|e| e.to_string())?;
+        let s = plant.step_stats();
+        let total = s.accepted + s.rejected;
+        if total - before > most {
+            (most, at) = (total - before, t);
+        }
+        before = total;
+    }
+    Ok((most, at, before as f64 / (n as f64 * step)))
+}
+
+/// Prints, per scenario (and the costliest full-rub corner) and communication step, the most
+/// integrator steps any one communication step needs: what `max_steps_per_communication_step`
+/// is measured against (`docs/model.md`, section "Integration").
+fn work_table(steps: &[f64]) -> Result<(), String> {
+    println!(
+        "{:<34} {:>10} {:>12} {:>10} {:>12}",
+        "case", "comm [s]", "most steps", "at [s]", "steps/s"
+    );
+    let mut cases: Vec<(String, PlantParams, f64)> = scenarios::all()
+        .into_iter()
+        .map(|sc| (sc.name.clone(), sc.params(), sc.stop_time))
+        .collect();
+    let (name, json, stop) = FULL_RUB_CORNER;
+    let params = serde_json::from_str(json).map_err(|e| e.to_string())?;
+    cases.push((name.into(), params, stop));
+    let mut worst = 0;
+    for (name, params, stop) in cases {
+        for &step in steps {
+            let (most, at, per_s) = work(params.clone(), stop, step)?;
+            worst = worst.max(most);
+            println!("{name:<34} {step:>10.0e} {most:>12} {at:>10.4} {per_s:>12.0}");
+        }
+    }
+    println!("most steps in one communication step: {worst}");
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
@@ -139,13 +195,22 @@ fn main() -> ExitCode {
             step.map_err(|e| format!("communication step: {e}"))
                 .and_then(rtf)
         }
+        Some("--work") => {
+            let steps: Result<Vec<f64>, _> = args[1..].iter().map(|s| s.parse::<f64>()).collect();
+            match steps {
+                Ok(s) if s.is_empty() => work_table(&[1e-4, 1e-3, 1e-2]),
+                Ok(s) => work_table(&s),
+                Err(e) => Err(format!("communication step: {e}")),
+            }
+        }
         Some(name) if args.len() >= 2 => {
             let dt = args.get(2).map_or(Ok(1e-4), |s| s.parse::<f64>());
             dt.map_err(|e| format!("sample_dt_s: {e}"))
                 .and_then(|dt| run_csv(name, &args[1], dt))
         }
         _ => Err(
-            "usage: scenario <name> <out.csv> [sample_dt_s] | --list | --rtf [communication_step_s]"
+            "usage: scenario <name> <out.csv> [sample_dt_s] | --list | --rtf [communication_step_s] \
+             | --work [communication_step_s ...]"
                 .into(),
         ),
     };

@@ -183,9 +183,12 @@ pub struct PlantParams {
     /// Smallest integrator step before `advance_to` fails \[s\], range [1e-16, 1e-6], below
     /// `max_step`. Default 1e-12.
     pub min_step: f64,
-    /// Most integrator steps (accepted plus rejected) in one `advance_to` call \[-\],
-    /// range [1, 2^31). Default 50 000 000.
-    pub max_steps: u32,
+    /// Most integrator steps (accepted plus rejected) in one communication step (one
+    /// `advance_to` call, a pending step taken back included) \[-\], range [1, 2^31).
+    /// Default 200 000: more than 10 times what any reference scenario needs at a 10 ms
+    /// communication step, and room for the costliest full-rub corner at 1 ms; `docs/model.md`,
+    /// section "Integration", gives the measurement.
+    pub max_steps_per_communication_step: u32,
     /// `true` (default): the integrator keeps its own step across communication points while
     /// the AMB forces stay the same and the points inside a step are read from its continuous
     /// extension; `false`: every communication point ends an integrator step, the stepping of
@@ -291,7 +294,7 @@ impl Default for PlantParams {
             abs_tol: 1e-8,
             max_step: 1e-3,
             min_step: 1e-12,
-            max_steps: 50_000_000,
+            max_steps_per_communication_step: 200_000,
             dense_output: true,
             truth_window: 0.1,
             truth_duty_threshold: 0.9,
@@ -307,6 +310,25 @@ impl Default for PlantParams {
         }
     }
 }
+
+/// The heaviest rotor per kilogram of TDB housing (on a compliant support): a rolling bearing
+/// carries, by its static load rating, at most about 6·10⁴ N per kilogram of its own mass, so
+/// one that carries the weight of a rotor weighs at least 1.6·10⁻⁴ of it; the housing that
+/// holds it weighs more. 10⁴ leaves a factor 1.6 to spare.
+pub const MAX_ROTOR_TO_HOUSING_MASS: f64 = 1e4;
+
+/// The heaviest rotor per kilogram of free inner race, the race's inertia referred to its bore
+/// (`race_inertia / R_i²`, at least the ring's own mass): the inner ring is about a third of
+/// its bearing, so at least about 5·10⁻⁵ of the rotor the bearing carries (see
+/// [`MAX_ROTOR_TO_HOUSING_MASS`]). 10⁵ leaves a factor 5 to spare.
+pub const MAX_ROTOR_TO_RACE_MASS: f64 = 1e5;
+
+/// The most damping of the housing on its support, as a ratio to critical damping: elastomer
+/// rings, squeeze films and friction dampers of TDB supports give tenths, seldom more than 1;
+/// far beyond, a dashpot only locks the housing (the motion left is a creep over
+/// `support_damping / support_stiffness`) while the relaxation of its velocity over
+/// `tdb_mass / support_damping` sets the step. 100 leaves two orders of magnitude to spare.
+pub const MAX_SUPPORT_DAMPING_RATIO: f64 = 100.0;
 
 /// A parameter that breaks a relation with others the plant needs.
 #[derive(Debug, Clone, PartialEq)]
@@ -334,12 +356,104 @@ impl std::error::Error for ParamError {}
 impl PlantParams {
     /// Checks the relations between parameters that the plant needs and that no range of a
     /// single parameter can express, each a named check with its own message:
-    /// [`initial_position_inside_the_bore`](Self::initial_position_inside_the_bore) and
-    /// [`min_step_below_max_step`](Self::min_step_below_max_step). The ranges of single
+    /// [`initial_position_inside_the_bore`](Self::initial_position_inside_the_bore),
+    /// [`min_step_below_max_step`](Self::min_step_below_max_step),
+    /// [`housing_carries_the_rotor`](Self::housing_carries_the_rotor),
+    /// [`race_carries_the_rotor`](Self::race_carries_the_rotor) and
+    /// [`support_damping_ratio_plausible`](Self::support_damping_ratio_plausible). The ranges of single
     /// parameters are RotorTdb's `modelDescription.xml`'s, checked where values are set.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.initial_position_inside_the_bore()?;
-        self.min_step_below_max_step()
+        self.min_step_below_max_step()?;
+        self.housing_carries_the_rotor()?;
+        self.race_carries_the_rotor()?;
+        self.support_damping_ratio_plausible()
+    }
+
+    /// On a compliant support, the housing's damping ratio
+    /// `support_damping / (2 sqrt(support_stiffness · tdb_mass))` is at most
+    /// [`MAX_SUPPORT_DAMPING_RATIO`]. `docs/model.md`, section "Machines the ranges cover".
+    pub fn support_damping_ratio_plausible(&self) -> Result<(), ParamError> {
+        if self.rigid_support {
+            return Ok(());
+        }
+        let critical = 2.0 * (self.support_stiffness * self.tdb_mass).sqrt();
+        let ratio = self.support_damping / critical;
+        if ratio <= MAX_SUPPORT_DAMPING_RATIO {
+            return Ok(());
+        }
+        Err(ParamError {
+            name: "support_damping",
+            value: self.support_damping,
+            expected: format!(
+                "at most {MAX_SUPPORT_DAMPING_RATIO} times the critical damping \
+                 2 sqrt(support_stiffness · tdb_mass) = {critical:e} N·s/m of the housing \
+                 (support_stiffness = {} N/m, tdb_mass = {} kg), that is at most {:e} N·s/m: \
+                 at a damping ratio of {ratio:.3e} the dashpot holds the housing still (a rigid \
+                 support, rigid_support) while its velocity relaxes in tdb_mass / \
+                 support_damping = {:e} s, which sets the integrator's step",
+                self.support_stiffness,
+                self.tdb_mass,
+                MAX_SUPPORT_DAMPING_RATIO * critical,
+                self.tdb_mass / self.support_damping
+            ),
+        })
+    }
+
+    /// On a compliant support, the TDB housing is at least [`MAX_ROTOR_TO_HOUSING_MASS`]
+    /// times lighter than the rotor: `tdb_mass ≥ rotor_mass / MAX_ROTOR_TO_HOUSING_MASS`.
+    /// `docs/model.md`, section "Machines the ranges cover", gives the argument.
+    pub fn housing_carries_the_rotor(&self) -> Result<(), ParamError> {
+        let least = self.rotor_mass / MAX_ROTOR_TO_HOUSING_MASS;
+        if self.rigid_support || self.tdb_mass >= least {
+            return Ok(());
+        }
+        let ratio = self.rotor_mass / self.tdb_mass;
+        Err(ParamError {
+            name: "tdb_mass",
+            value: self.tdb_mass,
+            expected: format!(
+                "a TDB housing of at least rotor_mass / {MAX_ROTOR_TO_HOUSING_MASS:e} = {least:e} kg \
+                 for rotor_mass = {} kg (a bearing that carries a rotor weighs more than about \
+                 1e-4 of it); at rotor_mass / tdb_mass = {ratio:.3e} the housing rings {:.3e} times \
+                 faster on the contact than the rotor and that mode sets the integrator's step \
+                 (or set rigid_support)",
+                self.rotor_mass,
+                ratio.sqrt()
+            ),
+        })
+    }
+
+    /// A free race is heavy enough for the rotor it carries: its inertia referred to its bore,
+    /// `race_inertia / (journal_radius + clearance + clearance_wear)²`, is at least
+    /// `rotor_mass / MAX_ROTOR_TO_RACE_MASS`. Not checked for a race seized from the start,
+    /// whose inertia does not enter. `docs/model.md`, section "Machines the ranges cover".
+    pub fn race_carries_the_rotor(&self) -> Result<(), ParamError> {
+        if self.race_seized || self.race_seize_time == 0.0 {
+            return Ok(());
+        }
+        let bore = self.journal_radius + self.worn_clearance();
+        let referred = self.race_inertia / (bore * bore);
+        let least = self.rotor_mass / MAX_ROTOR_TO_RACE_MASS;
+        if referred >= least {
+            return Ok(());
+        }
+        Err(ParamError {
+            name: "race_inertia",
+            value: self.race_inertia,
+            expected: format!(
+                "a race inertia of at least (rotor_mass / {MAX_ROTOR_TO_RACE_MASS:e}) · R_i² = \
+                 {:e} kg·m² for rotor_mass = {} kg and the race bore R_i = journal_radius + \
+                 clearance + clearance_wear = {bore:e} m: referred to its bore the race weighs \
+                 {referred:e} kg, {:.3e} times less than the rotor (the inner ring of a bearing \
+                 that carries a rotor weighs more than about 1e-5 of it); lighter, the race's \
+                 friction relaxation under the rotor's load sets the integrator's step (or set \
+                 race_seized)",
+                least * bore * bore,
+                self.rotor_mass,
+                self.rotor_mass / referred
+            ),
+        })
     }
 
     /// The rotor starts inside the worn bore: `sqrt(initial_x² + initial_y²) <
@@ -433,6 +547,127 @@ mod tests {
         assert!(e.to_string().contains("below max_step = 1e-6 s"), "{e}");
         PlantParams {
             max_step: 1.1e-6,
+            ..p
+        }
+        .validate()
+        .unwrap();
+    }
+
+    #[test]
+    fn a_housing_too_light_for_its_rotor_is_refused_with_the_ratio() {
+        // The 93 t rotor on a 23 g housing of a random draw.
+        let p = PlantParams {
+            rotor_mass: 9.3e4,
+            tdb_mass: 0.023,
+            race_inertia: 10.0,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err();
+        assert_eq!(e, p.housing_carries_the_rotor().unwrap_err());
+        assert_eq!((e.name, e.value), ("tdb_mass", 0.023));
+        let m = e.to_string();
+        assert!(m.contains("at least rotor_mass / 1e4 = 9.3e0 kg"), "{m}");
+        assert!(m.contains("rotor_mass / tdb_mass = 4.043e6"), "{m}");
+        // At the ratio it passes; a rigid support has no housing to ring.
+        PlantParams {
+            tdb_mass: 9.3,
+            ..p.clone()
+        }
+        .housing_carries_the_rotor()
+        .unwrap();
+        PlantParams {
+            tdb_mass: 9.2,
+            ..p.clone()
+        }
+        .housing_carries_the_rotor()
+        .unwrap_err();
+        PlantParams {
+            rigid_support: true,
+            ..p
+        }
+        .housing_carries_the_rotor()
+        .unwrap();
+    }
+
+    #[test]
+    fn a_race_too_light_for_its_rotor_is_refused_unless_it_is_seized() {
+        // The 356 t rotor of a random draw on the reference machine's 2e-5 kg·m² race.
+        let p = PlantParams {
+            rotor_mass: 3.56e5,
+            tdb_mass: 1e4,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err();
+        assert_eq!(e, p.race_carries_the_rotor().unwrap_err());
+        assert_eq!(e.name, "race_inertia");
+        let m = e.to_string();
+        assert!(
+            m.contains("R_i = journal_radius + clearance + clearance_wear = 2.525e-2 m"),
+            "{m}"
+        );
+        assert!(m.contains("rotor_mass = 356000 kg"), "{m}");
+        // The least inertia the message gives is accepted, a little less is not.
+        let bore: f64 = 0.025 + 2.5e-4;
+        let least = 3.56e5 / MAX_ROTOR_TO_RACE_MASS * bore * bore;
+        assert!(m.contains(&format!("{least:e} kg·m²")), "{m}");
+        PlantParams {
+            race_inertia: least * 1.001,
+            ..p.clone()
+        }
+        .validate()
+        .unwrap();
+        PlantParams {
+            race_inertia: least * 0.999,
+            ..p.clone()
+        }
+        .validate()
+        .unwrap_err();
+        // A seized race's inertia does not enter; one seizing later does.
+        PlantParams {
+            race_seized: true,
+            ..p.clone()
+        }
+        .validate()
+        .unwrap();
+        PlantParams {
+            race_seize_time: 0.0,
+            ..p.clone()
+        }
+        .validate()
+        .unwrap();
+        PlantParams {
+            race_seize_time: 0.1,
+            ..p
+        }
+        .validate()
+        .unwrap_err();
+    }
+
+    #[test]
+    fn a_support_damped_far_beyond_critical_is_refused() {
+        // Critical damping of the reference housing: 2 sqrt(1e8 · 2) = 2.83e4 N·s/m.
+        let critical = 2.0 * (1e8f64 * 2.0).sqrt();
+        let p = PlantParams {
+            support_damping: 101.0 * critical,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err();
+        assert_eq!(e, p.support_damping_ratio_plausible().unwrap_err());
+        assert_eq!(e.name, "support_damping");
+        let m = e.to_string();
+        assert!(m.contains("damping ratio of 1.010e2"), "{m}");
+        assert!(
+            m.contains("tdb_mass = 2 kg") && m.contains("support_stiffness = 100000000 N/m"),
+            "{m}"
+        );
+        PlantParams {
+            support_damping: 99.0 * critical,
+            ..p.clone()
+        }
+        .validate()
+        .unwrap();
+        PlantParams {
+            rigid_support: true,
             ..p
         }
         .validate()

@@ -55,6 +55,7 @@ use crate::integrator::{
     AcceptedStep, Control, DenseStep, Step, StepError, Stepper, Tolerances, first_non_finite,
 };
 use crate::model::{ContactState, Discrete, ITH, ITI, ITR, IVX, IVY, IW, IWI, IX, IXH, IY, IYH};
+use crate::model::{IVXH, IVYH};
 use crate::model::{Model, N, State};
 use crate::params::{ParamError, PlantParams};
 use crate::rng::NoiseRng;
@@ -164,8 +165,16 @@ pub enum PlantError {
         name: &'static str,
         value: f64,
     },
-    /// More than `max_steps` steps in one call.
-    TooManySteps { t: f64, t_end: f64, max_steps: u32 },
+    /// The communication step to `t_end` took `max_steps_per_communication_step` integrator
+    /// steps (accepted plus rejected) and stopped at `t`, with the step control proposing `h`
+    /// and state component `limiting` having the largest scaled error in the last step tried.
+    TooManySteps {
+        t: f64,
+        t_end: f64,
+        max_steps: u32,
+        h: f64,
+        limiting: usize,
+    },
     /// The rotor's mass matrix (mass `m`, unbalance `e`, polar inertia `J_c`) could not be
     /// inverted at rotor angle `rotor_angle`.
     SingularMassMatrix {
@@ -203,10 +212,20 @@ impl fmt::Display for PlantError {
                 t,
                 t_end,
                 max_steps,
-            } => write!(
-                f,
-                "stopped at t = {t} s before t_end = {t_end} s: more than max_steps = {max_steps} integrator steps in one call"
-            ),
+                h,
+                limiting,
+            } => {
+                let (part, look_at) = state_part(*limiting);
+                write!(
+                    f,
+                    "stopped at t = {t} s before the communication point {t_end} s: this \
+                     communication step took max_steps_per_communication_step = {max_steps} \
+                     integrator steps (accepted plus rejected); the step size is down to \
+                     {h:e} s and the {part} limits it (the largest scaled component of the \
+                     error estimate is `{}`); look at {look_at}, or rel_tol and abs_tol",
+                    STATE_NAMES[*limiting]
+                )
+            }
             PlantError::SingularMassMatrix {
                 t,
                 rotor_angle,
@@ -744,13 +763,15 @@ impl Plant {
     }
 
     /// Brings the communication time to `t_end`: takes the pending step back if the inputs
-    /// changed, reads what the pending step covers, then steps on.
+    /// changed, reads what the pending step covers, then steps on. The steps of both, tried
+    /// and taken back included, count against `max_steps_per_communication_step`.
     fn integrate(&mut self, t_end: f64) -> Result<(), PlantError> {
+        let mut steps = 0;
         let [fx, fy] = self.state.inputs;
         let changed = fx != self.state.disc.amb_fx || fy != self.state.disc.amb_fy;
         if changed {
             if self.state.pending.is_some() {
-                self.go_back()?;
+                self.go_back(&mut steps)?;
             }
             self.state.disc.amb_fx = fx;
             self.state.disc.amb_fy = fy;
@@ -775,13 +796,13 @@ impl Plant {
             self.state.contact = end;
         }
         let dense = self.settings.params.dense_output && !changed;
-        self.step_to(t_end, if dense { Run::Past } else { Run::Land })
+        self.step_to(t_end, if dense { Run::Past } else { Run::Land }, &mut steps)
     }
 
     /// Takes back the pending step: the integration goes back to the step's start and steps
     /// to the communication time, ending a step there, under the inputs it had. What the
     /// window recorded for the time up to there stays.
-    fn go_back(&mut self) -> Result<(), PlantError> {
+    fn go_back(&mut self, steps: &mut u32) -> Result<(), PlantError> {
         let Some(p) = self.state.pending.take() else {
             return Ok(());
         };
@@ -789,18 +810,29 @@ impl Plant {
             .stepper
             .restart(p.step.t0, *p.step.start(), p.control);
         self.state.contact = self.contact_now();
-        self.step_to(p.t, Run::Replay)
+        self.step_to(p.t, Run::Replay, steps)
     }
 
     /// Steps the integration to `t_end` (see [`Run`]): locks the race when its seizure comes
     /// (stopping a step there), keeps the impact velocity of the damping law, limits the steps
     /// (contact angle, change of contact state) and records the steps in the truth window.
-    fn step_to(&mut self, t_end: f64, run: Run) -> Result<(), PlantError> {
-        let max_steps = self.settings.params.max_steps;
-        let mut steps: u32 = 0;
+    /// Counts each step tried in `steps` and stops short of `t_end`, before trying another,
+    /// once that has reached `max_steps_per_communication_step`.
+    fn step_to(&mut self, t_end: f64, run: Run, steps: &mut u32) -> Result<(), PlantError> {
+        let max_steps = self.settings.params.max_steps_per_communication_step;
         let mut start = self.state.contact;
         self.state.stepper.start_run();
         while self.state.stepper.time() < t_end {
+            if *steps >= max_steps {
+                let stepper = &self.state.stepper;
+                return Err(PlantError::TooManySteps {
+                    t: self.time(),
+                    t_end,
+                    max_steps,
+                    h: stepper.proposed_step(),
+                    limiting: stepper.limiting_component(),
+                });
+            }
             if self.seizure_due() {
                 self.lock_race();
                 start = self.contact_now();
@@ -830,7 +862,7 @@ impl Plant {
                     |h, end| settings.switch_limit(&start, end, h),
                 )
                 .map_err(|e| self.step_error(e))?;
-            steps += 1;
+            *steps += 1;
             if let Step::Accepted(accepted) = step {
                 // An accepted step can still end on a state that is not finite (an overflow
                 // the scaled error norm does not see): the run ends there.
@@ -852,13 +884,6 @@ impl Plant {
                 }
                 start = accepted.end;
                 self.state.contact = start;
-            }
-            if steps >= max_steps && self.time() < t_end {
-                return Err(PlantError::TooManySteps {
-                    t: self.time(),
-                    t_end,
-                    max_steps,
-                });
             }
         }
         // Apply a seizure that falls exactly on t_end.
@@ -986,6 +1011,38 @@ impl Plant {
     }
 }
 
+/// The part of the plant state component `i` belongs to, and the parameters that set how fast
+/// that part moves: what to look at when it limits the integrator's step.
+fn state_part(i: usize) -> (&'static str, &'static str) {
+    match i {
+        IX | IY | IVX | IVY => (
+            "rotor orbit (the journal on the contact)",
+            "contact_stiffness, contact_exponent, restitution and min_impact_velocity against \
+             rotor_mass, and support_stiffness in series with the contact",
+        ),
+        ITH | IW => (
+            "rotor spin",
+            "friction_coefficient and friction_regularization_velocity against \
+             rotor_polar_inertia and journal_radius",
+        ),
+        IWI => (
+            "race speed (the inner race's friction relaxation)",
+            "race_inertia, friction_coefficient, friction_regularization_velocity, \
+             race_load_drag_coefficient and race_pitch_diameter (or race_seized)",
+        ),
+        IXH | IYH | IVXH | IVYH => (
+            "support (the TDB housing on its support)",
+            "tdb_mass against support_stiffness, support_damping and contact_stiffness (or \
+             rigid_support)",
+        ),
+        _ => (
+            "thermal state",
+            "race_heat_capacity and rotor_heat_capacity against race_housing_conductance, \
+             race_convection_conductance and rotor_convection_conductance",
+        ),
+    }
+}
+
 /// The names of the continuous state's components, in order.
 const STATE_NAMES: [&str; N] = [
     "x",
@@ -1083,6 +1140,124 @@ mod step_failure_tests {
             "{m}"
         );
         assert_eq!(plant.time(), 0.0);
+    }
+}
+
+#[cfg(test)]
+mod work_bound_tests {
+    use super::*;
+
+    /// The full-rub corner of the light race: friction 0.8, 100 µm unbalance.
+    fn full_rub() -> PlantParams {
+        PlantParams {
+            friction_coefficient: 0.8,
+            unbalance: 1e-4,
+            ..Default::default()
+        }
+    }
+
+    fn total(p: &Plant) -> u64 {
+        let s = p.step_stats();
+        s.accepted + s.rejected
+    }
+
+    #[test]
+    fn a_communication_step_stops_at_the_bound_and_says_what_limits_the_step() {
+        let bound = 300;
+        let mut plant = Plant::new(PlantParams {
+            max_steps_per_communication_step: bound,
+            ..full_rub()
+        })
+        .unwrap();
+        let mut t = 0.0;
+        let e = loop {
+            let before = total(&plant);
+            match plant.advance_to(t + 1e-3) {
+                Ok(()) => {
+                    assert!(total(&plant) - before <= u64::from(bound));
+                    t += 1e-3;
+                }
+                Err(e) => {
+                    assert_eq!(
+                        total(&plant) - before,
+                        u64::from(bound),
+                        "stopped at the bound"
+                    );
+                    break e;
+                }
+            }
+            assert!(t < 0.3, "the full rub reaches the bound");
+        };
+        let PlantError::TooManySteps {
+            t: stopped,
+            t_end,
+            max_steps,
+            h,
+            limiting,
+        } = e
+        else {
+            panic!("{e}");
+        };
+        assert_eq!((t_end, max_steps), (t + 1e-3, bound));
+        assert!(stopped > t && stopped < t_end && stopped == plant.time());
+        assert_eq!(h, plant.state.stepper.proposed_step());
+        // In full rub the light race's friction relaxation sets the step.
+        assert_eq!(STATE_NAMES[limiting], "inner_race_speed");
+        let m = e.to_string();
+        for part in [
+            "race speed",
+            "race_inertia",
+            &format!("{h:e} s"),
+            "= 300 integrator",
+        ] {
+            assert!(m.contains(part), "`{part}` in {m}");
+        }
+    }
+
+    #[test]
+    fn steps_taken_back_with_a_pending_step_count_against_the_bound() {
+        // A changed AMB force takes the pending step back: the steps back to the communication
+        // time and on count together. A budget that covers the step on alone, but not with the
+        // replay, stops it.
+        let run = |bound: u32, change: bool| {
+            let mut plant = Plant::new(PlantParams::default()).unwrap();
+            // The rotor held near the centre by a force balancing its weight: free flight,
+            // steps much longer than the communication step (the first one ends a step, as
+            // the force changed there; the second leaves one pending).
+            plant.set_amb_force(0.0, 98.1);
+            plant.advance_to(1e-4).unwrap();
+            plant.advance_to(2e-4).unwrap();
+            assert!(plant.state.pending.is_some());
+            if change {
+                plant.set_amb_force(0.0, 98.0);
+            }
+            // The bound for this communication step only.
+            plant.settings.params.max_steps_per_communication_step = bound;
+            let before = total(&plant);
+            plant.advance_to(4e-4).map(|()| total(&plant) - before)
+        };
+        let alone = run(1000, false).unwrap();
+        let with_replay = run(1000, true).unwrap();
+        assert!(with_replay > alone, "{with_replay} > {alone}");
+        let bound = u32::try_from(with_replay - 1).unwrap();
+        assert!(matches!(
+            run(bound, true),
+            Err(PlantError::TooManySteps { max_steps, .. }) if max_steps == bound
+        ));
+        run(u32::try_from(with_replay).unwrap(), true).unwrap();
+    }
+
+    #[test]
+    fn every_state_component_has_a_part_with_parameters() {
+        for (i, name) in STATE_NAMES.iter().enumerate() {
+            let (part, look_at) = state_part(i);
+            assert!(!part.is_empty() && !look_at.is_empty(), "{name}");
+        }
+        assert!(state_part(IWI).0.starts_with("race speed"));
+        assert!(state_part(IVYH).0.starts_with("support"));
+        assert!(state_part(ITR).0.starts_with("thermal"));
+        assert!(state_part(IW).0.starts_with("rotor spin"));
+        assert!(state_part(IX).0.starts_with("rotor orbit"));
     }
 }
 

@@ -235,6 +235,36 @@ def test_failed_initialisation_then_reuse(tmp_path, scheduler):
     assert len({r["worker"] for r in rows.values()}) == 1
 
 
+def test_a_point_stopped_at_the_work_bound_is_a_failed_row(tmp_path, scheduler):
+    """The full-rub corner of the light race (friction 0.8, 100 um unbalance) needs a few
+    hundred integrator steps in its costliest 0.1 ms communication step: with
+    max_steps_per_communication_step 50 RotorTdb stops it with fmi2Error. The point is a row
+    with status error and the plant's message (where, which step size, what limits the step);
+    the points after it, on the same reset FMU pair, are computed."""
+    p = _study(tmp_path, f"""
+        [study]
+        stop_time = 0.1
+        output = "{(tmp_path / 'bound.csv').as_posix()}"
+        [plant.friction_coefficient]
+        values = [0.8]
+        [plant.unbalance]
+        values = [1e-4]
+        [plant.max_steps_per_communication_step]
+        values = [200000, 50, 100000]
+    """)
+    s = spec.load_study(p)
+    summary = engine.run_study(s, scheduler=scheduler, progress=False, log=lambda *a: None)
+    assert summary["computed"] == 3 and summary["failed"] == 1
+    rows = {int(float(r["plant.max_steps_per_communication_step"])): r for r in table.read_table(s.output)}
+    stopped = rows[50]
+    assert stopped["status"] == "error"
+    for part in ("DoStep", "max_steps_per_communication_step = 50", "stopped at t = ",
+                 "the step size is down to", "limits it", "look at"):
+        assert part in stopped["error"], (part, stopped["error"])
+    assert rows[200000]["status"] == "ok" and rows[100000]["status"] == "ok"
+    assert len({r["worker"] for r in rows.values()}) == 1
+
+
 def test_interrupt_then_resume(tmp_path, scheduler):
     """Ctrl-C part way: the finished rows stay; a cut-short last line is dropped; the re-run
     computes exactly the missing points and leaves the finished rows as they were."""

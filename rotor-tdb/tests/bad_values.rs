@@ -73,6 +73,8 @@ fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
     let expected: &[(&str, f64, &str)] = &[
         // A 100 t rotor on the default 2 kg housing: the housing cannot carry it.
         ("rotor_mass", 1e5, "tdb_mass"),
+        // 1e-9 kg·m² for the 10 kg rotor: a radius of gyration of 10 µm on a 25 mm journal.
+        ("rotor_polar_inertia", 1e-9, "rotor_polar_inertia"),
         // A 1 m journal in the default 2e-5 kg·m² race: a race of 20 g at 1 m.
         ("journal_radius", 1.0, "race_inertia"),
         // The initial position inside the bore, here of the default clearance.

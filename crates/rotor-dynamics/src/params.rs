@@ -323,6 +323,12 @@ pub const MAX_ROTOR_TO_HOUSING_MASS: f64 = 1e4;
 /// [`MAX_ROTOR_TO_HOUSING_MASS`]). 10⁵ leaves a factor 5 to spare.
 pub const MAX_ROTOR_TO_RACE_MASS: f64 = 1e5;
 
+/// The smallest radius of gyration of the rotor about its axis, as a fraction of the journal
+/// radius: the rotor passes through its journal, and a solid shaft of the journal's radius
+/// has 0.71 of it; even a rotor with only 2 % of its mass in a sleeve at the journal radius
+/// has 0.14. A tenth leaves room for hollow and slender rotors.
+pub const MIN_GYRATION_TO_JOURNAL: f64 = 0.1;
+
 /// The most damping of the housing on its support, as a ratio to critical damping: elastomer
 /// rings, squeeze films and friction dampers of TDB supports give tenths, seldom more than 1;
 /// far beyond, a dashpot only locks the housing (the motion left is a creep over
@@ -359,7 +365,8 @@ impl PlantParams {
     /// [`initial_position_inside_the_bore`](Self::initial_position_inside_the_bore),
     /// [`min_step_below_max_step`](Self::min_step_below_max_step),
     /// [`housing_carries_the_rotor`](Self::housing_carries_the_rotor),
-    /// [`race_carries_the_rotor`](Self::race_carries_the_rotor) and
+    /// [`race_carries_the_rotor`](Self::race_carries_the_rotor),
+    /// [`rotor_inertia_fits_the_journal`](Self::rotor_inertia_fits_the_journal) and
     /// [`support_damping_ratio_plausible`](Self::support_damping_ratio_plausible). The ranges of single
     /// parameters are RotorTdb's `modelDescription.xml`'s, checked where values are set.
     pub fn validate(&self) -> Result<(), ParamError> {
@@ -367,7 +374,33 @@ impl PlantParams {
         self.min_step_below_max_step()?;
         self.housing_carries_the_rotor()?;
         self.race_carries_the_rotor()?;
+        self.rotor_inertia_fits_the_journal()?;
         self.support_damping_ratio_plausible()
+    }
+
+    /// The rotor's radius of gyration about its axis, `sqrt(rotor_polar_inertia /
+    /// rotor_mass)`, is at least [`MIN_GYRATION_TO_JOURNAL`] of the journal radius.
+    /// `docs/model.md`, section "Machines the ranges cover".
+    pub fn rotor_inertia_fits_the_journal(&self) -> Result<(), ParamError> {
+        let k_min = MIN_GYRATION_TO_JOURNAL * self.journal_radius;
+        let least = self.rotor_mass * k_min * k_min;
+        if self.rotor_polar_inertia >= least {
+            return Ok(());
+        }
+        Err(ParamError {
+            name: "rotor_polar_inertia",
+            value: self.rotor_polar_inertia,
+            expected: format!(
+                "at least rotor_mass · ({MIN_GYRATION_TO_JOURNAL} · journal_radius)² = {least:e} \
+                 kg·m² for rotor_mass = {} kg and journal_radius = {} m: a radius of gyration \
+                 of at least a tenth of the journal radius, not {:e} m (the journal sleeve and \
+                 the shaft under it alone give more); lighter, the spin relaxes under friction \
+                 and drag faster than anything in the machine and sets the integrator's step",
+                self.rotor_mass,
+                self.journal_radius,
+                (self.rotor_polar_inertia / self.rotor_mass).sqrt()
+            ),
+        })
     }
 
     /// On a compliant support, the housing's damping ratio
@@ -594,6 +627,7 @@ mod tests {
         // The 356 t rotor of a random draw on the reference machine's 2e-5 kg·m² race.
         let p = PlantParams {
             rotor_mass: 3.56e5,
+            rotor_polar_inertia: 1e4,
             tdb_mass: 1e4,
             ..Default::default()
         };
@@ -637,6 +671,37 @@ mod tests {
         .unwrap();
         PlantParams {
             race_seize_time: 0.1,
+            ..p
+        }
+        .validate()
+        .unwrap_err();
+    }
+
+    #[test]
+    fn a_rotor_without_the_inertia_of_its_journal_is_refused() {
+        // A random draw: 2.5e-8 kg·m² for 10 kg on a 36 mm journal (radius of gyration 50 µm).
+        let p = PlantParams {
+            rotor_polar_inertia: 2.5e-8,
+            journal_radius: 0.036,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err();
+        assert_eq!(e, p.rotor_inertia_fits_the_journal().unwrap_err());
+        assert_eq!(e.name, "rotor_polar_inertia");
+        let k_min = 0.1f64 * 0.036;
+        let least = 10.0 * k_min * k_min;
+        let m = e.to_string();
+        assert!(m.contains(&format!("= {least:e} kg·m²")), "{m}");
+        let k = (2.5e-8f64 / 10.0).sqrt();
+        assert!(m.contains(&format!("not {k:e} m")), "{m}");
+        PlantParams {
+            rotor_polar_inertia: least,
+            ..p.clone()
+        }
+        .validate()
+        .unwrap();
+        PlantParams {
+            rotor_polar_inertia: 0.99 * least,
             ..p
         }
         .validate()

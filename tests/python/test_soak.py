@@ -51,6 +51,8 @@ def test_the_sample_is_drawn_from_the_ranges_as_documented():
 
 def test_every_point_ends_in_one_of_the_three_ways_with_its_message(outcomes):
     kinds = {o.kind for o in outcomes}
+    # A step-size underflow (fmi2Discard, "discarded") is the integrator's other documented
+    # limit; this sample has none, and anything else is a failure.
     assert kinds <= {"completed", "refused", "stopped"}, [
         (o.kind, o.message, o.values) for o in outcomes if o.kind == "other"]
     assert {"completed", "refused"} <= kinds, kinds

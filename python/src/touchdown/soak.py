@@ -7,15 +7,19 @@ settings and the work bound being tested, the noise seed). A fair coin leaves ea
 its default; the others are drawn log-uniform where the range spans more than 100 times (and
 starts above 0), uniform otherwise; Booleans are a fair coin of their own.
 
-Running a point (`run_point`) ends in exactly one of three ways:
+Running a point (`run_point`) ends in exactly one of these ways:
 - `completed`: every communication step returned fmi2OK;
 - `refused`: fmi2ExitInitializationMode returned fmi2Error (a relation between parameters the
   plant does not accept), with the FMU's message;
 - `stopped`: a communication step returned fmi2Error at the work bound
-  (max_steps_per_communication_step), with the FMU's message.
-Anything else (fmi2Discard, another error) is `other`, which the soak counts as a failure. The
-work is counted in integrator steps (the output `steps_in_communication_step`), not in wall
-time. One instance runs every point, fmi2Reset between points.
+  (max_steps_per_communication_step), with the FMU's message;
+- `discarded`: a communication step returned fmi2Discard with fmi2Terminated because the error
+  control needed a step below `min_step` (a step-size underflow), with the FMU's message: the
+  integrator's other limit, met before the bound.
+Anything else (another error, a discard without that message) is `other`, which the soak counts
+as a failure. The work is counted in integrator steps (the output
+`steps_in_communication_step`), not in wall time. One instance runs every point, fmi2Reset
+between points, with the discard messages logged (`logStatusDiscard`).
 """
 from __future__ import annotations
 
@@ -43,7 +47,7 @@ LOG_SPAN = 100.0
 class Outcome:
     """How one point ended."""
     values: dict
-    kind: str  # completed | refused | stopped | other
+    kind: str  # completed | refused | stopped | discarded | other
     message: str = ""
     simulated: float = 0.0  # simulated time reached [s]
     steps: int = 0  # integrator steps, accepted plus rejected
@@ -102,6 +106,7 @@ class Soak:
         u = self.unit
         self.log.clear()
         out = Outcome(values=values, kind="other")
+        u.fmu.setDebugLogging(True, ["logStatusDiscard"])
         u.setup(stop)
         u.fmu.enterInitializationMode()
         u.set_start_values(values)
@@ -125,7 +130,10 @@ class Soak:
                 message = self._message()
                 error = status == 3
                 took = re.search(rf"took {BOUND} = (\d+) integrator steps", message)
-                out.kind = "stopped" if error and took else "other"
+                if error and took:
+                    out.kind = "stopped"
+                elif status == 2 and "step size underflow" in message:
+                    out.kind = "discarded"
                 out.message = message or f"fmi2DoStep returned status {status}"
                 if took:
                     # The plant stops a communication step once it has tried the bound.
@@ -163,6 +171,8 @@ def _reason(o: Outcome) -> str:
         m = re.search(r"`(\w+)`", o.message)
     elif o.kind == "stopped":
         m = re.search(r"and the (.+?) limits it", o.message)
+    elif o.kind == "discarded":
+        m = re.search(r"(step size underflow)", o.message)
     else:
         m = None
     return m.group(1) if m else o.message[:200]
@@ -171,13 +181,15 @@ def _reason(o: Outcome) -> str:
 def summary(outcomes: list[Outcome]) -> dict:
     """Counts per outcome, the most steps in one communication step, and the slowest point in
     steps per simulated second."""
-    counts = {k: sum(o.kind == k for o in outcomes) for k in ("completed", "refused", "stopped", "other")}
-    ran = [o for o in outcomes if o.simulated > 0]
-    slowest = max(ran, key=lambda o: o.steps_per_second, default=None)
+    counts = {k: sum(o.kind == k for o in outcomes)
+              for k in ("completed", "refused", "stopped", "discarded", "other")}
+    completed = [o for o in outcomes if o.kind == "completed"]
     return {
         "counts": counts,
         "most_in_one_step": max((o.most_in_one_step for o in outcomes), default=0),
-        "slowest": slowest,
+        "slowest": max(completed, key=lambda o: o.steps_per_second, default=None),
+        "median": sorted(o.steps_per_second for o in completed)[len(completed) // 2] if completed else 0.0,
+        "steps": sum(o.steps for o in outcomes),
     }
 
 
@@ -221,11 +233,16 @@ def main(argv=None) -> int:
     print("outcomes: " + ", ".join(f"{k} {n}" for k, n in s["counts"].items()))
     print(f"most integrator steps in one communication step: {s['most_in_one_step']} "
           f"(bound {outcomes[0].bound if outcomes else '-'})")
+    print(f"integrator steps in all: {s['steps']} ({cpu / max(s['steps'], 1) * 1e6:.2f} µs of CPU per step)")
     if s["slowest"] is not None:
         o = s["slowest"]
-        print(f"slowest point: {o.steps_per_second:.3g} steps per simulated second ({o.kind}, "
-              f"{o.simulated:g} s simulated): {json.dumps(o.values)}")
-    for kind in ("refused", "stopped", "other"):
+        print(f"completed points: median {s['median']:.3g} steps per simulated second; slowest "
+              f"{o.steps_per_second:.3g} (most in one communication step {o.most_in_one_step}): "
+              f"{json.dumps(o.values)}")
+    stopped = [o.simulated for o in outcomes if o.kind == "stopped"]
+    if stopped:
+        print(f"stopped points stopped after {min(stopped):g} to {max(stopped):g} s simulated")
+    for kind in ("refused", "stopped", "discarded", "other"):
         reasons: dict = {}
         for o in outcomes:
             if o.kind == kind:

@@ -16,8 +16,9 @@
 pub const MAGIC: [u8; 8] = *b"TDFMUST\0";
 /// Raised whenever a model's payload changes layout, so that an older state is refused
 /// ("unsupported FMU state format version") instead of misread. 2: RotorTdb's plant saves
-/// what evolves, not its derived constants.
-pub const FORMAT_VERSION: u32 = 2;
+/// what evolves, not its derived constants. 3: RotorTdb's variables gain the output
+/// `steps_in_communication_step`.
+pub const FORMAT_VERSION: u32 = 3;
 
 /// FNV-1a, 64 bit: cheap, and enough to catch truncation and accidental corruption.
 pub fn fnv1a(bytes: &[u8]) -> u64 {

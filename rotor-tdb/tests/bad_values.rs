@@ -61,9 +61,11 @@ fn every_parameter_limit_initialises_unless_a_relation_refuses_it() {
         .map(|(name, x, m)| {
             // A step stopped at the work bound names the bound; a refusal, its parameter.
             let parameter = if m.starts_with("fmi2DoStep: stopped") {
-                m.contains("max_steps_per_communication_step = ")
-                    .then_some("max_steps_per_communication_step")
-                    .unwrap_or_default()
+                if m.contains("max_steps_per_communication_step = ") {
+                    "max_steps_per_communication_step"
+                } else {
+                    ""
+                }
             } else {
                 m.split('`').nth(1).unwrap_or_default()
             };

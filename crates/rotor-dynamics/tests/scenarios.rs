@@ -105,3 +105,31 @@ fn the_dense_output_agrees_with_stepping_to_every_point_within_the_tolerance() {
         assert!(share >= 0.99, "{}: truth agrees at {share}", sc.name);
     }
 }
+
+/// No reference scenario comes within 10 times of the default work bound
+/// (`max_steps_per_communication_step`), even at a 10 ms communication step; each
+/// communication step's work is counted in integrator steps (accepted plus rejected).
+#[test]
+fn every_scenario_stays_ten_times_below_the_work_bound_at_10_ms() {
+    let bound = u64::from(PlantParams::default().max_steps_per_communication_step);
+    for sc in scenarios::all() {
+        let mut plant = Plant::new(sc.params()).unwrap();
+        let dt = 1e-2;
+        let n = (sc.stop_time / dt).round() as usize;
+        let (mut most, mut before) = (0, 0);
+        for i in 1..=n {
+            plant
+                .advance_to(i as f64 * dt)
+                .unwrap_or_else(|e| panic!("{}: {e}", sc.name));
+            let s = plant.step_stats();
+            most = most.max(s.accepted + s.rejected - before);
+            before = s.accepted + s.rejected;
+        }
+        assert!(most > 0, "{}", sc.name);
+        assert!(
+            10 * most <= bound,
+            "{}: {most} integrator steps in one 10 ms communication step, within 10 times of the bound {bound}",
+            sc.name
+        );
+    }
+}

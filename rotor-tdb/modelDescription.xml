@@ -208,8 +208,8 @@
       <Real start="0.001" min="1e-7" max="0.1" unit="s"/></ScalarVariable>
     <!-- 78 --><ScalarVariable name="min_step" valueReference="1050" causality="parameter" variability="fixed" description="Smallest integrator step before a communication step fails.">
       <Real start="1e-12" min="1e-16" max="1e-6" unit="s"/></ScalarVariable>
-    <!-- 79 --><ScalarVariable name="max_steps" valueReference="1051" causality="parameter" variability="fixed" description="Most integrator steps (accepted plus rejected) in one communication step.">
-      <Integer start="50000000" min="1" max="2147483647"/></ScalarVariable>
+    <!-- 79 --><ScalarVariable name="max_steps_per_communication_step" valueReference="1051" causality="parameter" variability="fixed" description="Most integrator steps (accepted plus rejected) in one communication step; a step that needs more stops with fmi2Error, saying where, at which step size and which part of the state limits the step.">
+      <Integer start="200000" min="1" max="2147483647"/></ScalarVariable>
     <!-- 80 --><ScalarVariable name="truth_window" valueReference="1052" causality="parameter" variability="fixed" description="Length of the trailing window over which orbit_truth is decided.">
       <Real start="0.1" min="1e-3" max="10" unit="s"/></ScalarVariable>
     <!-- 81 --><ScalarVariable name="truth_duty_threshold" valueReference="1053" causality="parameter" variability="fixed" description="Contact duty (fraction of the window in contact) at and above which the contact counts as permanent (pendulum or full rub); below it, with some contact, the response is rub and bouncing.">
@@ -250,6 +250,8 @@
       <Integer/></ScalarVariable>
     <!-- 99 --><ScalarVariable name="implicit_slip" valueReference="1070" causality="parameter" variability="fixed" description="true: an integrator step that the friction's relaxation of the slip would limit (a light race rolling under a large contact force) is an additive Runge–Kutta step, implicit in the slip's linearisation and explicit in the rest; false: every step explicit Dormand–Prince, the costlier reference. Same equations either way, every step within rel_tol and abs_tol.">
       <Boolean start="true"/></ScalarVariable>
+    <!-- 100 --><ScalarVariable name="steps_in_communication_step" valueReference="130" causality="output" variability="discrete" description="Integrator steps (accepted plus rejected) the last communication step took: the work max_steps_per_communication_step bounds">
+      <Integer/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -279,6 +281,7 @@
       <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="98"/>
+      <Unknown index="100"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
@@ -307,6 +310,7 @@
       <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="98"/>
+      <Unknown index="100"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -142,7 +142,11 @@ fn seized_race_with_high_friction_whirls_backward() {
         ..Default::default()
     };
     let mut p = Plant::new(params).unwrap();
-    p.advance_to(0.3).unwrap();
+    // In communication steps of 1 ms: the whip drives the housing into its stop, where the
+    // steps are short, and one call of 0.3 s would pass the work bound.
+    for k in 1..=300 {
+        p.advance_to(k as f64 * 1e-3).unwrap();
+    }
     let o = p.outputs();
     assert_eq!(o.inner_race_speed, 0.0);
     assert_eq!(o.orbit_truth, OrbitClass::FullRub, "{:?}", p.window_stats());

@@ -60,36 +60,41 @@ def test_numpy_identifier_makes_the_fmu_decisions(name, settings):
     assert port[-1].cls == entry["expected"][-1]["code"]  # the scenario's response, identified
 
 
-@pytest.mark.parametrize("name, stop, tolerance", [
-    ("pendulum_reference", 0.1, 0.005),
-    ("bouncing_unbalanced", 0.05, 0.005),
-    ("full_rub_seized_race", 0.05, 0.02),  # backward dry whip: chaotic, the two part after the third impact
+@pytest.mark.parametrize("name, stop, tolerance, whole", [
+    ("pendulum_reference", 0.1, 0.005, 6),
+    ("bouncing_unbalanced", 0.05, 0.005, 0),  # chaotic: the two part after the third impact
+    # Two impacts, then the backward dry whip in permanent contact from 9 ms on, which the two
+    # follow together over the whole span.
+    ("full_rub_seized_race", 0.05, 0.005, 2),
 ])
-def test_scipy_plant_follows_the_fmu(name, stop, tolerance):
-    """The plant alone from the drop, on the FMU's communication grid (0.1 ms): over the FMU's
-    first three impacts the rotor centres differ by at most `tolerance` of the clearance and
-    the spin speeds by 1e-5 (relative); on the pendulum, which is not chaotic, over the whole
-    span, with the same number of impacts."""
+def test_scipy_plant_follows_the_fmu(name, stop, tolerance, whole):
+    """The plant alone from the drop, on the FMU's communication grid (0.1 ms): the rotor
+    centres differ by at most `tolerance` of the clearance and the spin speeds by 1e-5
+    (relative), over the FMU's first three impacts, or (`whole` > 0) over the whole span with
+    the same number of impacts, at least `whole`. The port has no housing stop, so the FMU's
+    housing must stay inside its travel (model_validity bit 2 never set) for the comparison to
+    hold."""
     values, _ = load_scenario(name)
     with System(identifiers=(), fmu_dir=FMU_DIR) as s:
         s.start(stop, values, [])
-        tr = s.run(stop, STEP, record={s.plant: ["x_true", "y_true", "speed", "in_contact"]})
+        tr = s.run(stop, STEP, record={s.plant: ["x_true", "y_true", "speed", "in_contact", "model_validity"]})
     fmu = tr[s.plant]
+    assert not np.any(fmu["model_validity"] & 2), "the housing met its stop, which the port lacks"
     p = rs.scenario_params(name, FMU_DIR / PLANT_FMU)
     sim = rs.simulate(p, stop, tr.time, "RK45")
     np.testing.assert_array_equal(sim["t"], tr.time)
     y = sim["y"]
 
     contact = fmu["in_contact"]
-    losses = np.flatnonzero(contact[:-1] & ~contact[1:]) + 1
-    assert len(losses) >= 3 and sim["impacts"] >= 3
-    span = slice(0, losses[2] + 1)
+    onsets = np.flatnonzero(~contact[:-1] & contact[1:]) + 1
+    if whole:
+        span = slice(None)
+        assert sim["impacts"] == len(onsets) >= whole
+    else:
+        losses = np.flatnonzero(contact[:-1] & ~contact[1:]) + 1
+        assert len(losses) >= 3 and sim["impacts"] >= 3
+        span = slice(0, losses[2] + 1)
+        assert sum(onsets < losses[2]) == 3, "the FMU's first three impacts"
     d = np.hypot(y[span, rs.IX] - fmu["x_true"][span], y[span, rs.IY] - fmu["y_true"][span]) / p["clearance"]
     assert d.max() <= tolerance, f"rotor centres {100 * d.max():.3f} % of c apart"
     np.testing.assert_allclose(y[span, rs.IW], fmu["speed"][span], rtol=1e-5)
-    onsets = np.flatnonzero(~contact[:-1] & contact[1:]) + 1
-    assert sum(onsets < losses[2]) == 3, "the FMU's first three impacts"
-    if name == "pendulum_reference":
-        d_all = np.hypot(y[:, rs.IX] - fmu["x_true"], y[:, rs.IY] - fmu["y_true"]) / p["clearance"]
-        assert d_all.max() <= tolerance
-        assert sim["impacts"] == len(onsets) > 5

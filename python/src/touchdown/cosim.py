@@ -21,7 +21,7 @@ from .paths import FMU_DIR, IDENTIFIER_FMU, PLANT_FMU
 PLANT_OUTPUTS = [
     "x", "y", "x_true", "y_true", "speed", "inner_race_speed", "contact_force",
     "friction_force", "slip_velocity", "tdb_temperature", "rotor_temperature",
-    "effective_clearance", "in_contact", "orbit_truth", "contact_duty",
+    "effective_clearance", "in_contact", "orbit_truth", "contact_duty", "model_validity",
 ]
 ID_OUTPUTS = [
     "orbit_class", "raw_class", "paper_class", "mean_radius_ratio", "dominant_frequency",

@@ -49,6 +49,12 @@ def summarize(res: cosim.Result, warmup: float) -> str:
         f"{c['dominant_frequency'][last]:.1f} Hz, whirl frequency {c['whirl_frequency'][last]:.1f} Hz, "
         f"confidence {c['confidence'][last]:.2f}"
     )
+    validity = c["model_validity"].astype(int)
+    if validity.any():
+        lines.append(f"  the plant left its validity (model_validity {np.bitwise_or.reduce(validity)}, "
+                     f"docs/model.md, section Validity) from {t[np.argmax(validity != 0)]:.4f} s")
+    else:
+        lines.append("  the plant stayed within its validity (model_validity 0 throughout)")
     return "\n".join(lines)
 
 

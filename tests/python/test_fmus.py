@@ -94,6 +94,24 @@ def test_coupled_run_identifies_the_response(name, tmp_path):
     assert {"time", "orbit_class", "orbit_truth", "x", "y"} <= set(header)
 
 
+@pytest.mark.parametrize("name", ["full_rub_seized_race", "pendulum_to_full_rub_seizure"])
+def test_full_rub_stays_at_the_wall_inside_the_mechanics_ranges(name):
+    """The dry-whip scenarios coupled over their whole run: the identifier's mean radius ratio
+    stays below 1.5 (the whip is held by the housing's travel and the Hertz range, so the
+    rotor never runs far past the bore), the identifier reports full rub throughout the
+    scenario's full-rub span, and the plant never leaves the Hertz range or meets its stop
+    (model_validity bits 1 and 2; bit 4, the seized race's temperature, is documented in
+    docs/scenarios.md)."""
+    values, entry = load_scenario(name)
+    c = cosim.run(values, entry["identifier_clearance"], entry["stop_time"], 1e-4).columns
+    assert c["mean_radius_ratio"].max() < 1.5
+    span = entry["expected"][-1]
+    assert span["code"] == 3
+    sel = (c["time"] >= span["from"]) & (c["time"] <= span["to"])
+    assert np.mean(c["orbit_class"][sel] == 3) >= 0.95
+    assert not np.any(c["model_validity"] & 3), np.bitwise_or.reduce(c["model_validity"])
+
+
 def test_main_job_script_writes_csv_and_plots(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "cosim.py"), "--scenario", "pendulum_reference",
                         "--stop-time", "0.4", "--out", str(tmp_path)], capture_output=True, text=True)

@@ -1,10 +1,11 @@
-"""Run the six RotorTdb reference scenarios and plot them.
+"""Run the RotorTdb reference scenarios and plot them.
 
 For every scenario in scenarios/index.json this runs the plant through the example binary
 (`cargo run --release -p rotor-dynamics --example scenario -- <name> <out.csv> <dt>`),
 then writes docs/scenarios/<name>.png (orbit with the clearance circle, x(t), the amplitude
 spectrum of x over each expected span, orbit_truth(t)) and docs/scenarios.md (description,
-parameters, expected timeline and what the plant produced).
+parameters, expected timeline, what the plant produced, its extremes and, for a scenario that
+leaves the plant's validity, which range, when, by how much and why).
 
 Usage (from anywhere):
     scripts/plot_scenarios.py [--dt 1e-4] [--keep-csv DIR]
@@ -19,6 +20,7 @@ import tempfile
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ..fmu import parameters
 from ..paths import ROOT
 from ..scoring import CLASS_NAMES as NAMES
 from . import save
@@ -45,6 +47,60 @@ def run_summary(name):
     validity = (int(f[14]), float(f[16])) if len(f) > 15 else (0, None)
     return {"travel": pair(1), "radius": pair(4), "penetration": pair(7), "force": pair(10),
             "validity": validity}
+
+
+def validity_note(sc, d, ex):
+    """What leaves the plant's validity in a scenario, when and by how much, from its run `d`
+    and extremes `ex`; None for a scenario valid throughout. Only the thermal range (bit 4)
+    has an explanation here: a scenario beyond the Hertz range or on the housing's stop is
+    refused, as the reference scenarios must keep their mechanics inside the model."""
+    code, first = ex["validity"]
+    if not code:
+        return None
+    if code & 3:
+        raise SystemExit(f"plot_scenarios: {sc['name']} leaves the mechanics' ranges "
+                         f"(model_validity {code} from {first} s): re-parameterise it")
+    p = dict(parameters(ROOT / "rotor-tdb" / "modelDescription.xml"))
+    p.update(json.loads((ROOT / "scenarios" / sc["file"]).read_text()))
+    c = p["clearance"] + p["clearance_wear"]
+    limit = p["temperature_limit"]
+    t, race, sleeve, w = d["t"], d["tdb_temperature"], d["rotor_temperature"], d["speed"]
+    node = "race" if race.max() > limit else "rotor sleeve"
+    temp = race if node == "race" else sleeve
+    k_peak = int(np.argmax(temp))
+    k_first = int(np.searchsorted(t, first - 1e-9))
+    energy = lambda k: 0.5 * p["rotor_polar_inertia"] * w[k] ** 2  # noqa: E731 spin [J]
+    if p["race_seized"]:
+        seized, k_seize = "The race is seized from the drop", 0
+    else:
+        seized = f"The race seizes at {p['race_seize_time']} s"
+        k_seize = int(np.searchsorted(t, p["race_seize_time"]))
+    braked = energy(k_seize) - energy(-1)
+    thermal = ("the friction's temperature factor and the thermal growth of the clearance that "
+               "follow" if p["friction_temperature_coefficient"] else
+               "the thermal growth of the clearance that follows")
+    share = p["heat_partition"] if node == "race" else 1.0 - p["heat_partition"]
+    capacity = p["race_heat_capacity"] if node == "race" else p["rotor_heat_capacity"]
+    delta_v = (p["contact_load_limit"] / p["contact_stiffness"]) ** (1.0 / p["contact_exponent"])
+    return " ".join([
+        f"**Validity.** `model_validity` {code} (temperature) from {first} s: the {node} passes",
+        f"`temperature_limit` ({limit:.2f} K, {limit - 273.15:.0f} °C) at {t[k_first]:.3f} s and",
+        f"peaks at {temp[k_peak]:.0f} K ({temp[k_peak] - 273.15:.0f} °C, {temp[k_peak] - limit:.0f} K",
+        f"above the limit) at {t[k_peak]:.3f} s; at the end it is at {temp[-1]:.0f} K.",
+        f"{seized}, so from then on the dry friction of the whip brakes the rotor's spin from",
+        f"{w[k_seize]:.0f} to {w[-1]:.0f} rad/s: {braked / 1e3:.1f} kJ of spin energy",
+        f"(rotor_polar_inertia {p['rotor_polar_inertia']} kg·m²), a share {share} of whose heat goes",
+        f"into a {node} node of {capacity} J/K, enough to heat it by {share * braked / capacity:.0f} K",
+        f"without losses ({energy(k_first) / 1e3:.1f} kJ of spin are left when the limit is passed).",
+        "That is physical: a touchdown bearing whose race seizes under a full rub is heated",
+        "past its tempering temperature within a fraction of a second and is destroyed, which",
+        "is what the plant reports. The mechanics stay inside their ranges throughout",
+        f"(housing travel at most {ex['travel'][0]:.3f} c of the {p['support_travel'] / c:.3f} c",
+        f"to its stop, penetration at most {ex['penetration'][0]:.3f} c of the Hertz range's",
+        f"{delta_v / c:.3f} c). After {first} s the results are beyond the thermal model:",
+        f"the temperatures above all, and {thermal} from them, are the linear model's",
+        "extrapolation, not a prediction.",
+    ])
 
 
 def span_stats(d, t0, t1, clearance):
@@ -154,15 +210,11 @@ def markdown(index, results):
            "`model_validity` is the set of reasons the plant's laws did not hold at some point",
            "(1 Hertz range, 2 housing at its stop, 4 temperature above `temperature_limit`;",
            "docs/model.md, section Validity), with the first time one did.", "",
-           "Where a scenario leaves the ranges: both dry-whip scenarios brake the rotor's spin",
-           "(about 16 kJ) with a seized race, half of it into a race node of 25 J/K, so the race",
-           "heats by about 300 K within the whip and passes `temperature_limit` (200 °C, where",
-           "bearing steel tempers) after 0.25 s (full_rub_seized_race) and 0.2 s after the",
-           "seizure (pendulum_to_full_rub_seizure). That is what a seized touchdown bearing",
-           "does, and why it is scrapped after such a drop; the mechanics stay inside their",
-           "ranges throughout (housing inside its travel, contact inside the Hertz range), and",
-           "the temperatures beyond 200 °C are the linear thermal model's estimate only.", ""]
-    for sc, params, stats, ex in results:
+           "Where a scenario leaves the ranges, its section says which, when, by how much and",
+           "why (a paragraph **Validity**): both dry-whip scenarios brake the rotor's spin with",
+           "a seized race and heat it beyond `temperature_limit`, as a real touchdown bearing",
+           "would be; the mechanics of every scenario stay inside their ranges.", ""]
+    for sc, params, stats, ex, note in results:
         out += [f"## {sc['name']} ({sc['purpose']})", "", sc["description"], "",
                 f"![{sc['name']}](scenarios/{sc['name']}.png)", "",
                 f"Stop time {sc['stop_time']} s; identifier clearance {sc['identifier_clearance']} m.",
@@ -185,6 +237,8 @@ def markdown(index, results):
                 f"| {ex['travel'][0]:.3f} at {ex['travel'][1]} s | {ex['radius'][0]:.3f} at "
                 f"{ex['radius'][1]} s | {ex['penetration'][0]:.3f} at {ex['penetration'][1]} s | "
                 f"{ex['force'][0]:.2f} at {ex['force'][1]} s | {seen} |"]
+        if note:
+            out += ["", note]
         out.append("")
     return "\n".join(out)
 
@@ -207,7 +261,8 @@ def main(argv: list[str] | None = None) -> int:
             stats = [(span, span_stats(d, span["from"], span["to"], sc["identifier_clearance"]))
                      for span in sc["expected"]]
             plot(sc, d, stats, outdir / f"{sc['name']}.png")
-            results.append((sc, params, stats, run_summary(sc["name"])))
+            ex = run_summary(sc["name"])
+            results.append((sc, params, stats, ex, validity_note(sc, d, ex)))
             for span, st in stats:
                 print(f"{sc['name']:30s} {span['from']:.2f}-{span['to']:.2f} s "
                       f"expected {span['response']:9s} r/c {st['mean_r_over_c']:.3f} "

@@ -180,6 +180,7 @@ def test_tiny_study_on_the_local_cluster(tiny_table):
         assert 0 <= float(r["accuracy"]) <= 1
         assert float(r["peak_contact_force"]) > 0 and float(r["peak_tdb_temperature"]) > 293
         assert 0 < float(r["final_speed"]) < 1256.7
+        assert (r["model_validity"], r["invalid_onset"]) == ("0", ""), "the reference drop stays valid"
     # Every point is the coupled co-simulation of cosim.run, sample for sample.
     r = next(r for r in ok if float(r["plant.unbalance"]) == 1e-6 and float(r["plant.friction_coefficient"]) == 0.3)
     values, _ = load_scenario("pendulum_reference")
@@ -206,6 +207,54 @@ def test_native_and_fmpy_masters_give_the_same_rows(tiny_table, tmp_path):
             {k: v for k, v in fmpy[pid].items() if k not in apart}, pid
         if r["status"] == "error":
             assert "friction_coefficient" in r["error"] and "friction_coefficient" in fmpy[pid]["error"]
+
+
+def test_the_table_records_whether_the_plant_stayed_valid(tmp_path, capsys):
+    """A point whose Hertz range ends at 1 N leaves the plant's validity at its first impact:
+    its row has model_validity bit 1 and invalid_onset at the first communication point whose
+    penetration is beyond that range (the monitor samples inside the steps too, so at most
+    one step earlier); at the default range the same drop stays valid (0, no onset). Both
+    masters write the same rows, and the maps mark the invalid points."""
+    p = _study(tmp_path, """
+        [study]
+        scenario = "pendulum_reference"
+        stop_time = 0.05
+        warmup = 0.02
+        [plant.contact_load_limit]
+        values = [1.0, 8700.0]
+        [plant.unbalance]
+        values = [1e-6, 2e-6]
+    """)
+    rows = {}
+    for master in ("native", "fmpy"):
+        out = tmp_path / f"{master}.csv"
+        assert cli.main([str(p), "--out", str(out), "--workers", "1", "--no-progress",
+                         "--master", master]) == 0
+        rows[master] = {r["point_id"]: r for r in table.read_table(out)}
+    apart = {"sim_wall_time", "worker", "finished_at"}
+    assert rows["native"].keys() == rows["fmpy"].keys()
+    for pid, r in rows["native"].items():
+        assert {k: v for k, v in r.items() if k not in apart} == \
+            {k: v for k, v in rows["fmpy"][pid].items() if k not in apart}, pid
+    values, _ = load_scenario("pendulum_reference")
+    defaults = spec.load_study(p).plant_defaults
+    k, n = defaults["contact_stiffness"], defaults["contact_exponent"]
+    for r in rows["native"].values():
+        assert r["status"] == "ok", r["error"]
+        limit = float(r["plant.contact_load_limit"])
+        if limit == 8700.0:
+            assert (r["model_validity"], r["invalid_onset"]) == ("0", "")
+            continue
+        assert int(r["model_validity"]) & 1
+        with cosim.System(identifiers=()) as s:
+            start = dict(values, contact_load_limit=limit, unbalance=float(r["plant.unbalance"]))
+            s.start(0.05, start, [])
+            tr = s.run(0.05, 1e-4, record={s.plant: ["penetration"]})
+        beyond = tr.time[np.flatnonzero(tr[s.plant]["penetration"] > (limit / k) ** (1 / n))[0]]
+        assert beyond - 1e-4 - 1e-12 <= float(r["invalid_onset"]) <= beyond
+    capsys.readouterr()
+    assert maps.main([str(p), "--table", str(tmp_path / "native.csv"), "--out-dir", str(tmp_path)]) == 0
+    assert "plant validity: left at 2 points (Hertz range), hatched" in capsys.readouterr().out
 
 
 def test_rerun_computes_nothing(tiny_table, capsys):
@@ -301,6 +350,7 @@ def test_maps_from_the_table(tiny_table, tmp_path, capsys):
     assert maps.main([str(TINY), "--table", str(tiny_table), "--out-dir", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "6 points of 6, 4 ok, 2 failed" in out and "bouncing 2, pendulum 2" in out
+    assert "plant validity: kept at every point" in out
     for kind in ("regimes", "accuracy", "latency", "confusion"):
         f = tmp_path / f"ci_tiny_{kind}.png"
         assert f.stat().st_size > 5000, f

@@ -5,9 +5,10 @@
 
 Writes, into --out-dir (default: beside the table):
   <name>_regimes.png   truth class (dominant after warm-up) over two parameters; points where the
-                       identifier's dominant class differs are crossed, failed points greyed;
+                       identifier's dominant class differs are crossed, failed points greyed,
+                       points where the plant left its validity (model_validity) hatched;
   <name>_accuracy.png  identifier accuracy (share of samples after warm-up with orbit_class ==
-                       orbit_truth) over the same two parameters;
+                       orbit_truth) over the same two parameters, invalid points hatched;
   <name>_latency.png   distribution of the detection latency (drop to the first correct ready
                        identification of the dominant truth class), per truth class;
   <name>_confusion.png dominant truth class against dominant identified class, point counts;
@@ -26,7 +27,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
+from matplotlib.patches import Patch, Rectangle
 
 from ..study.spec import Study, StudyError, load_study, tasks
 from ..study.table import read_table
@@ -119,6 +120,45 @@ def _failed_cells(ax, cells: Cells, ok: np.ndarray, sx: str, sy: str):
                       shading="flat", edgecolors="white", linewidth=0.3)
 
 
+VALIDITY_REASONS = {1: "Hertz range", 2: "housing on its stop", 4: "temperature"}
+
+
+def _validity(rows: list[dict]) -> np.ndarray:
+    """Each row's model_validity bits over its run (0: valid throughout; -1: not recorded, a
+    failed point or a table written before the column)."""
+    return np.array([int(r["model_validity"]) if r.get("model_validity") not in (None, "") else -1
+                     for r in rows])
+
+
+def _reasons(bits: int) -> str:
+    return ", ".join(name for bit, name in VALIDITY_REASONS.items() if bits & bit)
+
+
+def _invalid_marks(ax, cells: Cells, x, y, invalid: np.ndarray, sx: str, sy: str):
+    """Hatches the cells (or rings the scattered points) where the plant left its validity at
+    some point of the cell."""
+    if not invalid.any():
+        return
+    if cells.grid:
+        share = cells.reduce(invalid.astype(float), "mean")
+        xe, ye = _edges(cells.xs, sx), _edges(cells.ys, sy)
+        for j, i in zip(*np.nonzero(share > 0)):
+            ax.add_patch(Rectangle((xe[i], ye[j]), xe[i + 1] - xe[i], ye[j + 1] - ye[j],
+                                   fill=False, hatch="////", edgecolor="black", linewidth=0.0,
+                                   alpha=0.55))
+    else:
+        ax.scatter(x[invalid], y[invalid], marker="o", s=90, facecolors="none",
+                   edgecolors="black", linewidths=1.0)
+
+
+def _invalid_handle(invalid: np.ndarray, bits: int, grid: bool):
+    label = (f"plant left its validity ({invalid.sum()}: {_reasons(bits)})" if invalid.any()
+             else "plant valid at every point")
+    if grid:
+        return Patch(facecolor="none", edgecolor="black", hatch="////", label=label)
+    return Line2D([], [], marker="o", ls="none", mfc="none", mec="black", label=label)
+
+
 def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir: Path, name: str,
              scales: dict[str, str] | None = None, title: str | None = None) -> dict:
     scales = scales or {}
@@ -131,6 +171,10 @@ def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir:
     ident = np.array([_float(r["ident_class"]) for r in rows])
     acc = np.array([_float(r["accuracy"]) for r in rows])
     lat = np.array([_float(r["latency"]) for r in rows])
+    validity = _validity(rows)
+    invalid = ok & (validity > 0)
+    bits = int(np.bitwise_or.reduce(validity[invalid])) if invalid.any() else 0
+    recorded = bool((validity[ok] >= 0).all()) if ok.any() else False
     sx = _axis_scale(x, scales.get(xcol))
     sy = _axis_scale(y, scales.get(ycol))
     cells = Cells(x, y)
@@ -164,6 +208,9 @@ def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir:
     if (~ok).any():
         handles.append(Line2D([], [], marker="s", ls="none", mfc="none", mec="#555555",
                               label=f"failed point, grey cell ({(~ok).sum()})"))
+    _invalid_marks(ax, cells, x, y, invalid, sx, sy)
+    if recorded:
+        handles.append(_invalid_handle(invalid, bits, cells.grid))
     ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(f"{title}: orbit response (plant truth) and identifier disagreement", fontsize=10)
     files["regimes"] = out_dir / f"{name}_regimes.png"
@@ -179,7 +226,11 @@ def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir:
     else:
         m = ax.scatter(x[ok], y[ok], c=acc[ok], cmap="viridis", vmin=0, vmax=1, s=36)
     ax.scatter(x[~ok], y[~ok], marker="s", s=60, facecolors="none", edgecolors="#333333", hatch="///")
+    _invalid_marks(ax, cells, x, y, invalid, sx, sy)
     fig.colorbar(m, ax=ax, label="accuracy after warm-up")
+    if recorded and invalid.any():
+        ax.legend(handles=[_invalid_handle(invalid, bits, cells.grid)], fontsize=8,
+                  loc="lower left", bbox_to_anchor=(0.0, 1.06))
     frame(ax)
     ax.set_title(f"{title}: identifier accuracy (orbit_class = orbit_truth)", fontsize=10)
     files["accuracy"] = out_dir / f"{name}_accuracy.png"
@@ -231,6 +282,9 @@ def plot_all(rows: list[dict], params: list[str], xcol: str, ycol: str, out_dir:
         "accuracy_by_truth": {CLASS_LABELS[k]: float(np.nanmean(acc[ok & (truth == k)])) for k in present},
         "median_latency": float(np.median(lat[finite])) if finite.any() else math.nan,
         "never_detected": int((ok & ~np.isfinite(lat)).sum()),
+        "validity_recorded": recorded,
+        "invalid": int(invalid.sum()),
+        "invalid_reasons": _reasons(bits),
         "files": files,
     }
     return summary
@@ -278,6 +332,12 @@ def main(argv: list[str] | None = None) -> int:
           ", ".join(f"{k} {100 * v:.1f} %" for k, v in s["accuracy_by_truth"].items()))
     print(f"  detection latency: median {1e3 * s['median_latency']:.0f} ms, never detected at "
           f"{s['never_detected']} points")
+    if not s["validity_recorded"]:
+        print("  plant validity: not recorded in this table (written before model_validity)")
+    elif s["invalid"]:
+        print(f"  plant validity: left at {s['invalid']} points ({s['invalid_reasons']}), hatched")
+    else:
+        print("  plant validity: kept at every point")
     print("  wrote " + ", ".join(str(f) for f in s["files"].values()))
     return 0
 

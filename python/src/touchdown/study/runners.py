@@ -29,7 +29,8 @@ from ..paths import IDENTIFIER_FMU, MASTER_BINARY, PLANT_FMU
 
 PROTOCOL = 1  # of `touchdown-cosim serve`
 
-PLANT_RECORD = ["orbit_truth", "contact_force", "tdb_temperature", "speed", "inner_race_speed"]
+PLANT_RECORD = ["orbit_truth", "contact_force", "tdb_temperature", "speed", "inner_race_speed",
+                "model_validity"]
 IDENT_RECORD = ["orbit_class", "ready"]
 
 
@@ -89,6 +90,13 @@ def metrics(cols: dict, warmup: float) -> dict:
         final_inner_race_speed=float(cols["inner_race_speed"][-1]),
         final_truth=int(truth[-1]),
         final_ident=int(ident[-1]),
+    )
+    # Over the whole run, warm-up included: a plant beyond its ranges at the drop is as
+    # invalid as later.
+    validity = cols["model_validity"].astype(int)
+    row.update(
+        model_validity=int(np.bitwise_or.reduce(validity)),
+        invalid_onset=scoring.first_time(t, validity != 0),
     )
     return row
 

@@ -31,7 +31,8 @@ RESULT_COLUMNS = (
     ["truth_class"] + [f"truth_share_{k}" for k in CLASS_KEYS]
     + ["ident_class"] + [f"ident_share_{k}" for k in CLASS_KEYS]
     + ["accuracy", "truth_onset", "latency", "peak_contact_force", "peak_tdb_temperature",
-       "final_speed", "final_inner_race_speed", "final_truth", "final_ident"]
+       "final_speed", "final_inner_race_speed", "final_truth", "final_ident",
+       "model_validity", "invalid_onset"]
 )
 TAIL_COLUMNS = ["status", "error", "sim_wall_time", "worker", "fmu_build", "finished_at"]
 

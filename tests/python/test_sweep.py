@@ -285,9 +285,10 @@ def test_failed_initialisation_then_reuse(tmp_path, scheduler):
 
 
 def test_a_point_stopped_at_the_work_bound_is_a_failed_row(tmp_path, scheduler):
-    """The full-rub corner of the light race (friction 0.8, 100 um unbalance) needs a few
-    hundred integrator steps in its costliest 0.1 ms communication step: with
-    max_steps_per_communication_step 50 RotorTdb stops it with fmi2Error. The point is a row
+    """The full-rub corner of the light race (friction 0.8, 100 um unbalance) with every step
+    explicit (implicit_slip false) needs a few hundred integrator steps in its costliest 0.1 ms
+    communication step: with max_steps_per_communication_step 50 RotorTdb stops it with
+    fmi2Error. The point is a row
     with status error and the plant's message (where, which step size, what limits the step);
     the points after it, on the same reset FMU pair, are computed."""
     p = _study(tmp_path, f"""
@@ -298,6 +299,8 @@ def test_a_point_stopped_at_the_work_bound_is_a_failed_row(tmp_path, scheduler):
         values = [0.8]
         [plant.unbalance]
         values = [1e-4]
+        [plant.implicit_slip]
+        values = [false]
         [plant.max_steps_per_communication_step]
         values = [200000, 50, 100000]
     """)

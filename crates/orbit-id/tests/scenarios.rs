@@ -86,11 +86,21 @@ fn score_installed(name: &str, params: &PlantParams, clearance_factor: f64) -> S
 /// The longest held latency accepted for a response, s. The first response after the drop is
 /// decided by the short analyses (the first contact is an impact, a full rub shows in its
 /// travel): 30 ms, except on micro_bouncing, whose flights of micrometres only the window's
-/// spectrum sees. A later response (bouncing settling into a swing, a whirl) may wait for the
-/// window: one window + 30 ms.
-fn held_ceiling(name: &str, first: bool, window: f64) -> f64 {
+/// spectrum sees, and for a swing, which shows only once the journal has fallen the
+/// clearance, its impacts have settled and it has kept contact for half a pendulum period
+/// (`docs/model.md`, "Early decisions"): the fall `sqrt(2 c / g)` and half a period
+/// `pi sqrt(c / g)` more. A later response (bouncing settling into a swing, a whirl) may wait
+/// for the window: one window + 30 ms.
+fn held_ceiling(name: &str, response: &HeldResponse, first: bool, window: f64) -> f64 {
     if first && name != "micro_bouncing" {
-        0.03
+        if response.class == OrbitClass::Pendulum {
+            let sc = scenarios::by_name(name).unwrap();
+            let p: PlantParams = sc.params();
+            let c = p.worn_clearance();
+            (2.0 * c / p.gravity).sqrt() + std::f64::consts::PI * (c / p.gravity).sqrt() + 0.03
+        } else {
+            0.03
+        }
     } else {
         window + 0.03
     }
@@ -132,7 +142,7 @@ fn every_reference_scenario_agrees_with_the_truth() {
         let missed = s.responses.iter().any(|r| r.latency == Latency::Never);
         let slow = s.held.iter().enumerate().any(|(i, r)| {
             r.latency
-                .is_none_or(|l| l > held_ceiling(&name, i == 0, window))
+                .is_none_or(|l| l > held_ceiling(&name, r, i == 0, window))
         });
         let late = s.touchdown_delay.is_none_or(|d| d.abs() > 1e-3);
         if s.outside_transitions < 0.99 || missed || slow || late {
@@ -234,7 +244,9 @@ const INSTALLATIONS: [Installation; 10] = [
 /// where the documented limits apply — runout as large as a chattering rotor's flights hides
 /// them (micro_bouncing with runout), and the heavy rotor's wide pendulum on the ellipse of
 /// unequal gains converges within about two windows (three with a clearance
-/// parameter 20 % too large) instead of one (docs/validation.md); those cells are printed and
+/// parameter 20 % too large) instead of one (docs/validation.md), and the dry whip, which
+/// carries the housing on its support, on the ellipse of unequal gains and (after the
+/// seizure) with every imperfection and a clearance parameter 20 % too large; those cells are printed and
 /// held to what they reach, less a margin for how the share moves between equally valid
 /// trajectories of the plant (89 % with the dense output against 92 % stepping to every point
 /// for the gains 0.9/1.1).
@@ -262,6 +274,12 @@ fn every_reference_scenario_agrees_under_installation_imperfections() {
                 ("micro_bouncing", true) => 0.0,
                 ("pendulum_heavy_rotor", true) if inst.clearance_factor > 1.0 => 0.85,
                 ("pendulum_heavy_rotor", _) if inst.gains.0 != inst.gains.1 => 0.85,
+                // The bounded dry whip carries the housing up to half the clearance on its
+                // support: the journal's orbit in the machine frame is a circle of 1.3-1.5 c,
+                // which unequal gains make an ellipse, and a clearance parameter 20 % large
+                // with an offset moves; 89-91 % is measured.
+                ("full_rub_seized_race", _) if inst.gains.0 != inst.gains.1 => 0.85,
+                ("pendulum_to_full_rub_seizure", true) if inst.clearance_factor > 1.0 => 0.85,
                 _ => 0.99,
             };
             if s.outside_transitions < floor {

@@ -122,32 +122,25 @@ def run(out_path: Path, quick: bool) -> int:
     files = {PLANT_FMU: FMU_DIR / PLANT_FMU, IDENTIFIER_FMU: FMU_DIR / IDENTIFIER_FMU, MASTER_BINARY: MASTER}
     rows, times, results = {}, {}, {}
 
+    def through(make, points, native: bool):
+        """The points through a new runner (its first point once, untimed), then freed."""
+        runner = make(files, "bench")
+        try:
+            pid = runner.proc.pid if native else None
+            run_points(runner, points[:1], pid)
+            return run_points(runner, points, pid)
+        finally:
+            runner.free()
+
     ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    native = NativeRunner(files, "bench")
-    try:
-        pid = native.proc.pid
-        run_points(native, todo[:1], pid)
-        rows["native"], times["native"] = run_points(native, todo, pid)
-    finally:
-        native.free()
+    rows["native"], times["native"] = through(NativeRunner, todo, True)
     ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     # The same points with every plant step explicit (implicit_slip false): the integration
     # before the slip's implicit steps, as the baseline of the native rate (its own process).
     explicit = [{**t, "inputs": {**t["inputs"], "plant": {**t["inputs"]["plant"], "implicit_slip": False}}}
                 for t in todo]
-    baseline = NativeRunner(files, "bench")
-    try:
-        pid = baseline.proc.pid
-        run_points(baseline, explicit[:1], pid)
-        rows["explicit"], times["explicit"] = run_points(baseline, explicit, pid)
-    finally:
-        baseline.free()
-    fm = FmpyRunner(files, "bench")
-    try:
-        run_points(fm, todo[:1], None)
-        rows["fmpy"], times["fmpy"] = run_points(fm, todo, None)
-    finally:
-        fm.free()
+    rows["explicit"], times["explicit"] = through(NativeRunner, explicit, True)
+    rows["fmpy"], times["fmpy"] = through(FmpyRunner, todo, False)
     classes = [r.get("truth_class") for r in rows["native"]]
     for master in ("native", "fmpy", "explicit"):
         results[master] = totals(rows[master], times[master], classes)

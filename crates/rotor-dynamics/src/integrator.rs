@@ -600,7 +600,7 @@ impl Stepper {
         }
         let stiff = if tol.implicit_slip {
             model
-                .slip_coupling(&self.y, d, &self.contact)
+                .slip_coupling(&self.y, d, &self.contact, STIFF_SLIP / h)
                 .filter(|c| h * c.rate() > STIFF_SLIP)
         } else {
             None
@@ -1029,7 +1029,9 @@ mod tests {
         let mut s = Stepper::new(y, h);
         for _ in 0..steps {
             let cs = m.rhs_and_contact_into(&s.y, d, &mut s.k[0]).unwrap();
-            let coupling = m.slip_coupling(&s.y, d, &cs).expect("in rolling contact");
+            let coupling = m
+                .slip_coupling(&s.y, d, &cs, 0.0)
+                .expect("in rolling contact");
             s.additive_stages(m, d, h, &coupling).unwrap();
             s.y = s.y_trial;
         }
@@ -1065,7 +1067,7 @@ mod tests {
         let (m, d, y) = rolling(5000.0, 1250.0, 0.8);
         let slip = |y: &State| m.contact(y, &d).slip_velocity;
         let cs = m.contact(&y, &d);
-        let rate = m.slip_coupling(&y, &d, &cs).unwrap().rate();
+        let rate = m.slip_coupling(&y, &d, &cs, 0.0).unwrap().rate();
         let h = 1000.0 / rate;
         assert!(rate > 1e6 && h < 1e-3, "rate {rate} 1/s");
         let implicit = additive_steps(&m, &d, y, h, 5);

@@ -209,6 +209,8 @@ pub(crate) struct Model {
     pub thermal_growth: bool,
     pub growth_r: f64,
     pub growth_i: f64,
+    /// The rotor's share of a bound of the slip's mobility \[1/kg\] (`rotor_slip_mobility`).
+    pub rotor_slip_mobility: f64,
 }
 
 /// `tanh`, returning ±1 exactly where it is 1 to double precision (|x| > 19.1).
@@ -269,6 +271,36 @@ pub fn calibrate_damping(c_r: f64, n: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// A bound of `uᵀM⁻¹u`, `u = (−sin α, cos α, r)`, over every contact and rotor angle: with
+/// `u = D w`, `D = diag(1, 1, r)` and `|w|² = 2`, it is `2 / λ_min(D⁻¹ M D⁻¹)` (the
+/// eigenvalues do not depend on the rotor angle, so the matrix is taken at angle 0); `1/m`
+/// with a driven spin (only the translation moves); infinite if the matrix is not positive
+/// definite, so that no bound is taken from it.
+fn rotor_slip_mobility(p: &PlantParams) -> f64 {
+    let m = p.rotor_mass;
+    if p.constant_speed {
+        return 1.0 / m;
+    }
+    let (e, r) = (p.unbalance, p.journal_radius);
+    let scaled = Matrix3::new(
+        m,
+        0.0,
+        0.0,
+        0.0,
+        m,
+        m * e / r,
+        0.0,
+        m * e / r,
+        (p.rotor_polar_inertia + m * e * e) / (r * r),
+    );
+    let lambda_min = scaled.symmetric_eigenvalues().min();
+    if lambda_min > 0.0 {
+        2.0 / lambda_min
+    } else {
+        f64::INFINITY
+    }
+}
+
 impl ContactState {
     /// Contact angle α = atan2(y, x) of the rotor centre relative to the race centre \[rad\].
     #[inline]
@@ -320,6 +352,7 @@ impl Model {
             thermal_growth: p.thermal_growth,
             growth_r: p.rotor_expansion_coefficient * p.journal_radius,
             growth_i: p.race_expansion_coefficient * p.race_wall_thickness,
+            rotor_slip_mobility: rotor_slip_mobility(p),
         }
     }
 
@@ -530,14 +563,17 @@ impl Model {
     /// The friction's dependence on the slip, linearised at `y` with its contact `cs`: the
     /// part of the Jacobian of the right-hand side that the slip relaxation makes stiff,
     /// `J_s = k_f · b gᵀ` with `g = ∂v_slip/∂y`, `b = ∂ẏ/∂F_t` and `k_f = ∂F_t/∂v_slip`
-    /// (`docs/model.md`, section "Integration", "Stiff slip"). `None` out of contact or where
-    /// the friction does not rise with the slip (saturated, or the falling Stribeck branch).
+    /// (`docs/model.md`, section "Integration", "Stiff slip"). `None` out of contact, where
+    /// the friction does not rise with the slip (saturated, or the falling Stribeck branch),
+    /// and where a bound of the relaxation rate shows it below `at_least` \[1/s\] (before the
+    /// mass matrix is solved).
     #[inline]
     pub fn slip_coupling(
         &self,
         y: &State,
         d: &Discrete,
         cs: &ContactState,
+        at_least: f64,
     ) -> Option<SlipCoupling> {
         if !cs.in_contact || cs.normal_force <= 0.0 {
             return None;
@@ -564,6 +600,9 @@ impl Model {
         let kf = cs.normal_force * (dmu * th + mu * (1.0 - th * th) / self.v0);
         // Also refuses a NaN.
         if kf.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        if kf * self.slip_mobility_bound(cs.effective_clearance, d.race_locked) < at_least {
             return None;
         }
         let (sa, ca) = (cs.ny, cs.nx);
@@ -597,6 +636,22 @@ impl Model {
         }
         let gb = g.dot(&b);
         Some(SlipCoupling { kf, g, b, gb })
+    }
+
+    /// A bound of `−gᵀb` of [`Model::slip_coupling`] (the slip's acceleration per newton of
+    /// friction) that needs no mass-matrix solve: the rotor's share bounded over every angle
+    /// (`rotor_slip_mobility`), plus the housing's `1/m_h` and the race's `R_i²/J_i`.
+    #[inline]
+    fn slip_mobility_bound(&self, effective_clearance: f64, race_locked: bool) -> f64 {
+        let mut bound = self.rotor_slip_mobility;
+        if !self.rigid_support {
+            bound += 1.0 / self.mh;
+        }
+        if !race_locked {
+            let ri = self.r + effective_clearance;
+            bound += ri * ri / self.ji;
+        }
+        bound
     }
 
     /// The inverse of the rotor's mass matrix at the rotor angle whose sine and cosine are
@@ -778,5 +833,44 @@ mod tests {
             ..p
         });
         assert!(driven.rhs(&y, &disc()).is_ok());
+    }
+
+    #[test]
+    fn the_slip_mobility_bound_is_above_the_exact_mobility_at_every_angle() {
+        // At every rotor and contact angle the bound that spares the mass-matrix solve is at
+        // least the exact -gᵀb: within a few per cent of it at the reference machine's
+        // unbalance (the race dominates), within three times at a 2 mm unbalance, which couples
+        // the rotor's rows and lowers the mass matrix's smallest eigenvalue.
+        for (unbalance, constant_speed, within) in
+            [(1e-6, false, 1.05), (2e-3, false, 3.0), (2e-3, true, 1.05)]
+        {
+            let p = PlantParams {
+                unbalance,
+                friction_coefficient: 0.3,
+                constant_speed,
+                ..Default::default()
+            };
+            let m = Model::new(&p);
+            let d = disc();
+            for k in 0..24 {
+                let (a, th) = (k as f64 * 0.27, k as f64 * 0.61);
+                let mut y = State::zeros();
+                y[IX] = 1.01 * p.clearance * a.cos();
+                y[IY] = 1.01 * p.clearance * a.sin();
+                y[ITH] = th;
+                y[ITI] = p.ambient_temperature;
+                y[ITR] = p.ambient_temperature;
+                let cs = m.contact(&y, &d);
+                let exact = -m
+                    .slip_coupling(&y, &d, &cs, 0.0)
+                    .expect("rolling contact")
+                    .gb;
+                let bound = m.slip_mobility_bound(cs.effective_clearance, d.race_locked);
+                assert!(
+                    bound >= exact && bound < within * exact,
+                    "{bound} vs {exact} at {k}"
+                );
+            }
+        }
     }
 }

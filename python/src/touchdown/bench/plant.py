@@ -81,6 +81,7 @@ def run(rust_bin: str, out_path: Path, quick: bool) -> int:
     best = min(scipy_res, key=lambda k: scipy_res[k]["wall_s"])
     out = {"scenario": SCENARIO, "stop_time": t_cmp, "dt_out": DT_OUT, "rust": cmp_, "scipy": scipy_res,
            "scipy_best": best, "agreement": agree, "rtf": rust["rtf"], "stepping": rust["stepping"],
+           "implicit_slip": rust.get("implicit_slip"),
            "outputs_cost": rust["outputs_cost"], "stiffness": rust["stiffness"],
            "sim_time": rust["sim_time"], "rtol": params["rel_tol"], "abs_tol": params["abs_tol"],
            "scipy_version": __import__("scipy").__version__}

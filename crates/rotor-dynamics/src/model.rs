@@ -578,6 +578,19 @@ impl Model {
         if !cs.in_contact || cs.normal_force <= 0.0 {
             return None;
         }
+        // The slope is at most F_n μ_peak / v0: a falling Stribeck curve (μ_s > μ_k) only
+        // lowers it; a rising one (μ_s < μ_k) adds at most μ_k |μ_s/μ_k − 1| v0/v_s (the
+        // largest slope of its Gaussian is below 1/v_s). Most steps in contact end here, with
+        // no transcendental function evaluated.
+        let x = self.stribeck_extra;
+        let mut mu_peak = self.mu * (1.0 + x.max(0.0) + (-x).max(0.0) * self.v0 / self.vs);
+        if self.mu_t != 0.0 {
+            mu_peak *= (1.0 + self.mu_t * (y[ITI] - self.t_amb)).max(0.0);
+        }
+        let mobility = self.slip_mobility_bound(cs.effective_clearance, d.race_locked);
+        if cs.normal_force * mu_peak / self.v0 * mobility < at_least {
+            return None;
+        }
         let s = cs.slip_velocity;
         let x = s / self.v0;
         if x.abs() > 19.1 {
@@ -602,7 +615,7 @@ impl Model {
         if kf.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
-        if kf * self.slip_mobility_bound(cs.effective_clearance, d.race_locked) < at_least {
+        if kf * mobility < at_least {
             return None;
         }
         let (sa, ca) = (cs.ny, cs.nx);

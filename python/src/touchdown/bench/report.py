@@ -835,7 +835,8 @@ def misses_section(r: Run, w):
                     w(f"  - `{q['scenario']}` at {q['step_s'] * 1e3:g} ms: {fmt_ratio(q['ratio'])}, "
                       f"{q['steps_implicit']} steps implicit against {q['steps_explicit']} explicit.")
             w("  Profile: where the implicit steps take about the explicit steps' number, what is left is the test "
-              "of every step in contact (the slip's linearisation, one 3×3 solve) and the run's noise; where they "
+              "of every step in contact (the friction's slope and a bound of the slip's rate; the linearisation with "
+              "its 3×3 solve only where the bound reaches the explicit limit) and the run's noise; where they "
               "take more, the additive pair (order 4) takes steps that the explicit pair (order 5) would take "
               "beyond its stability limit with a slip mode that happens to be quiet.")
         elif x.name.startswith("RotorTdb under fmpy"):

@@ -216,8 +216,15 @@ pub(crate) struct Model {
 /// `tanh`, returning ±1 exactly where it is 1 to double precision (|x| > 19.1).
 #[inline]
 fn fast_tanh(x: f64) -> f64 {
-    if x.abs() > 19.1 { x.signum() } else { x.tanh() }
+    if x.abs() > TANH_SATURATION {
+        x.signum()
+    } else {
+        x.tanh()
+    }
 }
+
+/// Beyond this `|x|`, `tanh x` is `±1` to double precision.
+const TANH_SATURATION: f64 = 19.1;
 
 /// Exit velocity of the non-dimensional Hunt–Crossley impact `u'' = −u^n (1 + ζ u')`,
 /// `u(0) = 0`, `u'(0) = 1` (RK4; returns 0 if the contact never opens).
@@ -391,15 +398,32 @@ impl Model {
     /// Friction coefficient at slip speed `v` \[m/s\] and race temperature \[K\].
     #[inline]
     fn friction_coefficient(&self, v: f64, t_race: f64) -> f64 {
+        self.friction_coefficient_and_slope(v, t_race).0
+    }
+
+    /// The friction coefficient `μ(v, T_i)` and its slope `∂μ/∂v` \[s/m\].
+    #[inline]
+    fn friction_coefficient_and_slope(&self, v: f64, t_race: f64) -> (f64, f64) {
         let mut mu = self.mu;
+        let mut slope = 0.0;
         if self.stribeck_extra != 0.0 {
             let q = v / self.vs;
-            mu *= 1.0 + self.stribeck_extra * (-q * q).exp();
+            let e = (-q * q).exp();
+            mu *= 1.0 + self.stribeck_extra * e;
+            slope = self.mu * self.stribeck_extra * e * (-2.0 * q / self.vs);
         }
         if self.mu_t != 0.0 {
-            mu *= (1.0 + self.mu_t * (t_race - self.t_amb)).max(0.0);
+            let f = self.temperature_factor(t_race);
+            mu *= f;
+            slope *= f;
         }
-        mu
+        (mu, slope)
+    }
+
+    /// The temperature factor of the friction coefficient, `max(0, 1 + k_T (T_i − T_amb))`.
+    #[inline]
+    fn temperature_factor(&self, t_race: f64) -> f64 {
+        (1.0 + self.mu_t * (t_race - self.t_amb)).max(0.0)
     }
 
     /// `K δ^n` for δ ≥ 0, fast path for n = 1.5.
@@ -585,7 +609,7 @@ impl Model {
         let x = self.stribeck_extra;
         let mut mu_peak = self.mu * (1.0 + x.max(0.0) + (-x).max(0.0) * self.v0 / self.vs);
         if self.mu_t != 0.0 {
-            mu_peak *= (1.0 + self.mu_t * (y[ITI] - self.t_amb)).max(0.0);
+            mu_peak *= self.temperature_factor(y[ITI]);
         }
         let mobility = self.slip_mobility_bound(cs.effective_clearance, d.race_locked);
         if cs.normal_force * mu_peak / self.v0 * mobility < at_least {
@@ -593,23 +617,11 @@ impl Model {
         }
         let s = cs.slip_velocity;
         let x = s / self.v0;
-        if x.abs() > 19.1 {
+        if x.abs() > TANH_SATURATION {
             return None;
         }
         let th = x.tanh();
-        let mut mu = self.mu;
-        let mut dmu = 0.0;
-        if self.stribeck_extra != 0.0 {
-            let q = s / self.vs;
-            let e = (-q * q).exp();
-            mu *= 1.0 + self.stribeck_extra * e;
-            dmu = self.mu * self.stribeck_extra * e * (-2.0 * q / self.vs);
-        }
-        if self.mu_t != 0.0 {
-            let f = (1.0 + self.mu_t * (y[ITI] - self.t_amb)).max(0.0);
-            mu *= f;
-            dmu *= f;
-        }
+        let (mu, dmu) = self.friction_coefficient_and_slope(s, y[ITI]);
         let kf = cs.normal_force * (dmu * th + mu * (1.0 - th * th) / self.v0);
         // Also refuses a NaN.
         if kf.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {

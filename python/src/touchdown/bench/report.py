@@ -758,7 +758,7 @@ def implicit_section(r: Run, w):
           "final truth |")
         w("| --- | --- | --- | --- | --- | --- | --- | --- |")
         pend = by[("pendulum", True)]["cpu_s"]
-        for name, _, _ in [(r["case"], 0, 0) for r in fr["rows"] if r["implicit_slip"]]:
+        for name in [r["case"] for r in fr["rows"] if r["implicit_slip"]]:
             a, b = by[(name, True)], by[(name, False)]
             w(f"| {name} | {a['friction_coefficient']:g} | {a['unbalance'] * 1e6:g} µm | {a['cpu_s'] * 1e3:.1f} ms | "
               f"{b['cpu_s'] * 1e3:.1f} ms | {fmt_ratio(b['cpu_s'] / a['cpu_s'])} | {fmt_ratio(a['cpu_s'] / pend)} | "
